@@ -83,6 +83,35 @@ std::map<std::string, std::string> parse_estimator(const std::string& source, co
     return out;
 }
 
+// ids = ["054c:0ce6", "1209:0001"]; a single string with a list is taken too.
+UsbConfig parse_usb(const std::string& source, const toml::node& n) {
+    const toml::table* t = n.as_table();
+    if (!t) fail(source, n, "usb", "expected a table: [usb]");
+    check_keys(source, *t, "usb.", {"ids", "hotplug"});
+    UsbConfig u;
+    if (auto* h = t->get("hotplug")) {
+        auto b = h->value_exact<bool>();
+        if (!b) fail(source, *h, "usb.hotplug", "expected true or false");
+        u.hotplug = *b;
+    }
+    if (auto* ids = t->get("ids")) {
+        std::vector<const toml::node*> items;
+        if (const toml::array* a = ids->as_array())
+            for (const auto& e : *a) items.push_back(&e);
+        else
+            items.push_back(ids);
+        for (const toml::node* e : items) {
+            const std::string text = get_string(source, *e, "usb.ids");
+            try {
+                for (const auto& id : usb::parse_usb_ids(text)) u.ids.push_back(id);
+            } catch (const std::invalid_argument& err) {
+                fail(source, *e, "usb.ids", err.what());
+            }
+        }
+    }
+    return u;
+}
+
 }  // namespace
 
 Config parse_config(const std::string& text, const std::string& source) {
@@ -97,7 +126,7 @@ Config parse_config(const std::string& text, const std::string& source) {
     }
     check_keys(source, root, "",
                {"socket", "state_dir", "group", "user", "save_interval_s", "queue_capacity",
-                "client_buffer_kib", "estimator", "device"});
+                "client_buffer_kib", "estimator", "device", "usb"});
     Config c;
     if (auto* n = root.get("socket")) c.socket_path = get_string(source, *n, "socket");
     if (auto* n = root.get("state_dir")) c.state_dir = get_string(source, *n, "state_dir");
@@ -112,6 +141,7 @@ Config parse_config(const std::string& text, const std::string& source) {
         c.client_buffer_kib =
             static_cast<std::size_t>(get_number(source, *n, "client_buffer_kib", 4, 65536));
     if (auto* n = root.get("estimator")) c.estimator = parse_estimator(source, *n, "estimator");
+    if (auto* n = root.get("usb")) c.usb = parse_usb(source, *n);
     if (auto* n = root.get("device")) {
         const toml::array* arr = n->as_array();
         if (!arr) fail(source, *n, "device", "expected an array of tables: [[device]]");

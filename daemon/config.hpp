@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "devices/usb/usb_scan.hpp"
+
 namespace imud {
 
 /// A config that cannot be used; what() is "FILE:LINE:COL: key 'x': reason".
@@ -23,6 +25,14 @@ struct DeviceConfig {
         estimator;  ///< parameter overrides, by est::param_table() name
 };
 
+/// The [usb] table: which USB devices are IMUs beyond the built-in ones, and whether imud
+/// opens them itself when they are plugged in (libusb hotplug) instead of waiting for udev.
+struct UsbConfig {
+    std::vector<usb::UsbId> ids;  ///< extra VID:PIDs
+    bool hotplug = false;
+    bool operator==(const UsbConfig&) const = default;
+};
+
 struct Config {
     std::string socket_path;              ///< "" = the default (ipc/paths.hpp)
     std::string state_dir;                ///< "" = /var/lib/imud as root, else $XDG_STATE_HOME/imud
@@ -33,6 +43,7 @@ struct Config {
     std::size_t client_buffer_kib = 256;  ///< per-client output buffer
     std::map<std::string, std::string> estimator;  ///< defaults for every device
     std::vector<DeviceConfig> devices;
+    UsbConfig usb;
 };
 
 /// Parses TOML text; `source` names the file in errors. Unknown keys are errors (typos).

@@ -5,6 +5,8 @@
 
 #include <atomic>
 #include <chrono>
+#include <functional>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <set>
@@ -16,6 +18,7 @@
 #include "daemon/request_handler.hpp"
 #include "daemon/state_store.hpp"
 #include "daemon/systemd.hpp"
+#include "daemon/usb_autoadd.hpp"
 #include "estimator/params.hpp"
 #include "ipc/paths.hpp"
 #include "ipc/server.hpp"
@@ -72,6 +75,35 @@ std::string status_text(DeviceManager& mgr, ipc::Server& srv) {
     for (const auto& v : devs) running += v.status.state == DeviceState::running;
     return std::to_string(running) + "/" + std::to_string(devs.size()) + " devices running, " +
            std::to_string(srv.client_count()) + " clients";
+}
+
+// [usb] hotplug: imud opens the USB IMUs that are plugged in (and those attached at start).
+std::unique_ptr<UsbAutoAdd> start_usb_hotplug(
+    const UsbConfig& usb, DeviceManager& mgr,
+    std::function<std::map<std::string, std::string>()> defaults) {
+    if (!usb.hotplug) return nullptr;
+    UsbAutoAdd::Actions act;
+    act.add = [&mgr, defaults](const std::string& uri) {
+        DeviceView v = mgr.add(DeviceConfig{uri, "", {}}, defaults());
+        if (!v.status.message.empty()) log::warn(v.status.message);
+        return v.name;
+    };
+    act.remove = [&mgr](const std::string& name) { mgr.remove(name); };
+    act.is_open = [&mgr](const std::string& uri) {
+        for (const auto& v : mgr.list())
+            if (same_usb_device(uri, v.info.uri)) return true;
+        return false;
+    };
+    auto a = std::make_unique<UsbAutoAdd>(usb.ids, std::move(act));
+    try {
+        a->watch();
+    } catch (const std::exception& e) {
+        log::warn(std::string("[usb] hotplug: ") + e.what() +
+                  "; USB IMUs are opened only by the config, udev or imuctl add");
+        return nullptr;
+    }
+    log::info("watching USB for IMUs (libusb hotplug)");
+    return a;
 }
 
 }  // namespace
@@ -166,6 +198,10 @@ int run_daemon(const CommandLine& cl) {
     server->start();
     log::info("listening on " + cfg.socket_path +
               (so.listen_fd >= 0 ? " (socket activation)" : ""));
+    auto usb_hotplug = start_usb_hotplug(cfg.usb, devices, [&] {
+        std::lock_guard lock(cfg_mu);
+        return cfg.estimator;
+    });
     systemd::notify_ready(status_text(devices, *server));
 
     auto watchdog = systemd::watchdog_interval();
@@ -188,6 +224,8 @@ int run_daemon(const CommandLine& cl) {
                 Config fresh = effective_config(cl);
                 if (fresh.socket_path != cfg.socket_path)
                     log::warn("socket path changes need a restart; keeping " + cfg.socket_path);
+                if (!(fresh.usb == cfg.usb))
+                    log::warn("[usb] changes need a restart; keeping the running USB settings");
                 Config before = cfg;
                 {
                     std::lock_guard lock(cfg_mu);
@@ -216,6 +254,7 @@ int run_daemon(const CommandLine& cl) {
 
     systemd::notify_stopping();
     log::info("stopping");
+    usb_hotplug.reset();     // no more opens from USB events
     devices.remove_all();  // stops the device threads and saves every estimator state
     running = false;
     queue.close();

@@ -60,9 +60,11 @@ void add_hidraw(const std::string& root, const std::string& name, std::vector<Us
     out.push_back(std::move(n));
 }
 
-std::optional<UsbCandidate> make_candidate(UsbId id, const std::string& sysfs_name,
-                                           std::span<const UsbId> configured,
-                                           const std::string& root) {
+}  // namespace
+
+std::optional<UsbCandidate> usb_candidate(UsbId id, const std::string& sysfs_name,
+                                          std::span<const UsbId> configured,
+                                          const std::string& root) {
     UsbCandidate c;
     c.id = id;
     c.sysfs_name = sysfs_name;
@@ -80,8 +82,6 @@ std::optional<UsbCandidate> make_candidate(UsbId id, const std::string& sysfs_na
     c.uri = suggest_uri(c);
     return c;
 }
-
-}  // namespace
 
 std::vector<KnownUsbDevice> known_usb_devices() {
     std::vector<KnownUsbDevice> out;
@@ -200,7 +200,7 @@ std::vector<UsbCandidate> scan_usb_sysfs(std::span<const UsbId> configured,
         const auto vid = hex16(read_line(dir / n / "idVendor"));
         const auto pid = hex16(read_line(dir / n / "idProduct"));
         if (!vid || !pid) continue;
-        if (auto c = make_candidate({*vid, *pid}, n, configured, sysfs_root))
+        if (auto c = usb_candidate({*vid, *pid}, n, configured, sysfs_root))
             out.push_back(std::move(*c));
     }
     return out;
@@ -227,7 +227,7 @@ std::vector<UsbCandidate> scan_usb(std::span<const UsbId> configured,
         if (np <= 0) continue;  // a root hub
         const std::string name = usb_sysfs_name(libusb_get_bus_number(d),
                                                 std::span(ports, static_cast<std::size_t>(np)));
-        if (auto c = make_candidate({desc.idVendor, desc.idProduct}, name, configured, sysfs_root))
+        if (auto c = usb_candidate({desc.idVendor, desc.idProduct}, name, configured, sysfs_root))
             out.push_back(std::move(*c));
     }
     libusb_free_device_list(list, 1);

@@ -67,6 +67,12 @@ struct UsbCandidate {
 /// (one device, one path), else hid:VID:PID[:serial] for hidraw, else serial:<tty>. Pure.
 std::string suggest_uri(const UsbCandidate& c);
 
+/// USB device `sysfs_name` as a candidate, nullopt when it is neither known, configured nor a
+/// HID Sensors hub. Reads its nodes and strings from sysfs under `sysfs_root`.
+std::optional<UsbCandidate> usb_candidate(UsbId id, const std::string& sysfs_name,
+                                          std::span<const UsbId> configured,
+                                          const std::string& sysfs_root = "/sys");
+
 /// Every USB device that is known, configured, or has a HID Sensors hidraw node. Throws
 /// std::runtime_error when libusb cannot be initialised.
 std::vector<UsbCandidate> scan_usb(std::span<const UsbId> configured,

@@ -9,7 +9,7 @@ foreach(t protocol lifecycle imuctl replay_equivalence serial hotplug)
     ENVIRONMENT "IMUD_BUILD_DIR=${CMAKE_BINARY_DIR};IMUD_BIN=$<TARGET_FILE:imud>;IMUCTL_BIN=$<TARGET_FILE:imuctl>;IMUD_DATA_DIR=${IMUD_DATA_DIR};PYTHONDONTWRITEBYTECODE=1")
 endforeach()
 
-# In-process units of the daemon: config parsing and the state store.
-add_executable(daemon_unit_tests config_test.cpp)
+# In-process units of the daemon: config parsing, the state store, the USB auto-add.
+add_executable(daemon_unit_tests config_test.cpp usb_autoadd_test.cpp)
 target_link_libraries(daemon_unit_tests PRIVATE imud_daemon GTest::gtest_main)
 gtest_discover_tests(daemon_unit_tests DISCOVERY_TIMEOUT 30)

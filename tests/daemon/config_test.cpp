@@ -71,6 +71,24 @@ TEST(Config, ErrorsNameFileLineAndKey) {
     EXPECT_NE(error_of("device = 3\n").find("[[device]]"), std::string::npos);
 }
 
+TEST(Config, UsbTable) {
+    EXPECT_FALSE(parse_config("", "imud.conf").usb.hotplug);
+    Config c = parse_config("[usb]\nhotplug = true\nids = [\"1209:0001\", \"054C:0ce6, 0403:6001\"]\n",
+                            "imud.conf");
+    EXPECT_TRUE(c.usb.hotplug);
+    EXPECT_EQ(c.usb.ids, (std::vector<usb::UsbId>{{0x1209, 0x0001}, {0x054c, 0x0ce6}, {0x0403, 0x6001}}));
+    EXPECT_EQ(parse_config("[usb]\nids = \"1209:0001\"\n", "imud.conf").usb.ids.size(), 1u);
+
+    const std::string bad_id = error_of("[usb]\n\nids = [\"1209:0001\", \"12g9:1\"]\n");
+    EXPECT_NE(bad_id.find("imud.conf:3:"), std::string::npos) << bad_id;
+    EXPECT_NE(bad_id.find("usb.ids"), std::string::npos) << bad_id;
+    EXPECT_NE(bad_id.find("12g9:1"), std::string::npos) << bad_id;
+    EXPECT_NE(error_of("[usb]\nids = [3]\n").find("expected a string"), std::string::npos);
+    EXPECT_NE(error_of("[usb]\nhotplug = \"yes\"\n").find("usb.hotplug"), std::string::npos);
+    EXPECT_NE(error_of("[usb]\nhotplugs = true\n").find("unknown key"), std::string::npos);
+    EXPECT_NE(error_of("usb = 1\n").find("[usb]"), std::string::npos);
+}
+
 TEST(Config, MissingFileIsAnErrorOnlyWhenRequired) {
     EXPECT_NO_THROW(load_config("/nonexistent/imud.conf", false));
     EXPECT_THROW(load_config("/nonexistent/imud.conf", true), ConfigError);

@@ -2,8 +2,10 @@
 allowlist, and the units `cmake --install` puts where systemd and udev read them."""
 import os
 import re
+import signal
 import subprocess
 import tempfile
+import time
 import unittest
 
 from imud_harness import IMUCTL, Client, DaemonTest
@@ -103,6 +105,49 @@ class HotplugCommandTest(DaemonTest):
                            capture_output=True, text=True, timeout=30, env=env)
         self.assertEqual(r.returncode, 5, r.stdout + r.stderr)
         self.assertIn("permission denied", r.stderr)
+
+
+def first_sample(socket):
+    c = Client(socket)
+    try:
+        c.request('?WATCH={"enable":true};', "WATCH")
+        return c.until("IMU")
+    finally:
+        c.close()
+
+
+class UsbHotplugConfigTest(DaemonTest):
+    """[usb] in imud.conf: the daemon's own libusb watcher (the kernel tier's usb-hotplug case
+    plugs real gadgets into it); here: it starts, serves, and bad settings are refused."""
+
+    def test_watcher_starts_and_the_daemon_serves(self):
+        d = self.daemon(devices=["sim:?rate=50"],
+                        config='[usb]\nhotplug = true\nids = ["1209:0001"]\n')
+        first_sample(d.socket)
+        self.assertIn("watching USB for IMUs (libusb hotplug)", d.read_log())
+
+    def test_hotplug_is_off_by_default(self):
+        d = self.daemon(devices=["sim:?rate=50"], config="")
+        first_sample(d.socket)
+        self.assertNotIn("watching USB", d.read_log())
+
+    def test_a_bad_usb_table_stops_the_start_with_file_line_and_key(self):
+        d = self.daemon(config='[usb]\nhotplug = true\nids = ["1209:0001", "12g9"]\n', start=False)
+        d.start(wait=False)
+        self.assertEqual(d.proc.wait(timeout=10), 1)
+        log = d.read_log()
+        self.assertRegex(log, r"imud\.conf:3:\d+: key 'usb\.ids': USB id '12g9'")
+
+    def test_reload_keeps_the_running_usb_settings_and_says_so(self):
+        d = self.daemon(devices=["sim:?rate=50"], config="[usb]\nhotplug = true\n")
+        with open(d.config_path, "w") as f:
+            f.write("[usb]\nhotplug = false\n")
+        d.send_signal(signal.SIGHUP)
+        end = time.monotonic() + 5
+        while "[usb] changes need a restart" not in d.read_log() and time.monotonic() < end:
+            time.sleep(0.05)
+        self.assertIn("[usb] changes need a restart", d.read_log())
+        first_sample(d.socket)  # still serving
 
 
 class RulesTest(unittest.TestCase):
