@@ -188,7 +188,7 @@ void UsbAutoAdd::settle(Pending& p, Clock::time_point now, bool& done) {
             std::lock_guard lock(mu_);
             opened_[p.event.sysfs_name] = name;
         }
-        log::info(label(p.event) + ", " + cand->reason + ": plugged in: opened " + name + " (" +
+        log::info(label(p.event) + ", " + cand->reason + ": opened " + name + " (" +
                   how.uri + ")");
         done = true;
     } catch (const std::exception& err) {

@@ -12,4 +12,4 @@ install(FILES imud.conf.example DESTINATION ${CMAKE_INSTALL_FULL_SYSCONFDIR}/imu
 # Hotplug: udev hands known IMUs to imud through imud-device@.service (`imuctl hotplug add`).
 configure_file(imud-device@.service.in ${CMAKE_CURRENT_BINARY_DIR}/imud-device@.service @ONLY)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/imud-device@.service DESTINATION ${IMUD_SYSTEMD_UNITDIR})
-install(FILES 60-imud.rules DESTINATION ${IMUD_UDEVRULESDIR})
+install(FILES 60-imud.rules 61-imud-hidraw.rules DESTINATION ${IMUD_UDEVRULESDIR})

@@ -1,5 +1,6 @@
 """Hotplug: what udev runs (imuctl hotplug add/remove) against the real daemon, the udev rules'
 allowlist, and the units `cmake --install` puts where systemd and udev read them."""
+import json
 import os
 import re
 import signal
@@ -187,6 +188,55 @@ class RulesTest(unittest.TestCase):
         self.assertEqual(rules[-1], 'LABEL="imud_end"')
 
 
+class HidrawAccessRulesTest(unittest.TestCase):
+    """61-imud-hidraw.rules: every VID:PID imud reads by itself through hid: gives its hidraw
+    node to group imud (the daemon's user), and nothing else is claimed."""
+
+    def test_the_known_table_and_the_rules_agree(self):
+        r = subprocess.run([IMUCTL, "-j", "devices", "--known"], capture_output=True, text=True, timeout=30)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        known = {tuple(d["usb"].split(":")) for d in json.loads(r.stdout)["devices"] if d["scheme"] == "hid"}
+        self.assertIn(("054c", "0ce6"), known)
+        text = open(os.path.join(ROOT, "udev", "61-imud-hidraw.rules")).read()
+        lines = [l.strip() for l in text.splitlines() if l.strip() and not l.startswith("#")]
+        self.assertEqual(lines[:2], ['ACTION=="remove", GOTO="imud_hidraw_end"',
+                                     'SUBSYSTEM!="hidraw", GOTO="imud_hidraw_end"'])
+        self.assertEqual(lines[-1], 'LABEL="imud_hidraw_end"')
+        ruled = set()
+        for line in lines[2:-1]:
+            m = re.fullmatch(r'ATTRS\{idVendor\}=="([0-9a-f]{4})", ATTRS\{idProduct\}=="([0-9a-f]{4})", '
+                             r'GROUP="imud", MODE="0660"', line)
+            self.assertTrue(m, line)
+            ruled.add(m.groups())
+        self.assertEqual(ruled, known)
+
+
+class ScanOptionsTest(unittest.TestCase):
+    """imuctl devices --scan/--known: the configured VID:PIDs come from --usb-ids and from
+    imud.conf's [usb] ids; bad ones are clear errors."""
+
+    def run_ctl(self, *args):
+        return subprocess.run([IMUCTL, "-j", "devices"] + list(args), capture_output=True, text=True, timeout=30)
+
+    def test_scan_reads_the_config_and_refuses_bad_ids(self):
+        with tempfile.TemporaryDirectory() as d:
+            good, bad = os.path.join(d, "good.conf"), os.path.join(d, "bad.conf")
+            open(good, "w").write('[usb]\nids = ["1209:0001"]\n')
+            open(bad, "w").write('[usb]\nids = ["1209"]\n')
+            r = self.run_ctl("--scan", "--config", good, "--usb-ids", "054c:0ce6")
+            self.assertEqual(r.returncode, 0, r.stderr)
+            self.assertEqual(json.loads(r.stdout)["class"], "SCAN")
+            r = self.run_ctl("--scan", "--config", bad)
+            self.assertEqual(r.returncode, 3, r.stderr)
+            self.assertIn("[usb] ids: USB id '1209'", r.stderr)
+            r = self.run_ctl("--scan", "--config", os.path.join(d, "missing.conf"))
+            self.assertEqual(r.returncode, 3)
+            self.assertIn("cannot open", r.stderr)
+            r = self.run_ctl("--scan", "--config", "", "--usb-ids", "12:zz")
+            self.assertEqual(r.returncode, 2)
+            self.assertIn("--usb-ids: USB id '12:zz'", r.stderr)
+
+
 class InstallTest(unittest.TestCase):
     """`cmake --install` with DESTDIR puts units, rules and the sysusers entry where they belong."""
 
@@ -205,6 +255,7 @@ class InstallTest(unittest.TestCase):
             under = lambda p: os.path.join(dest, p.lstrip("/"))
             for path in [prefix + "/sbin/imud", prefix + "/bin/imuctl",
                          prefix + "/lib/udev/rules.d/60-imud.rules",
+                         prefix + "/lib/udev/rules.d/61-imud-hidraw.rules",
                          prefix + "/lib/systemd/system/imud.service",
                          prefix + "/lib/systemd/system/imud.socket",
                          prefix + "/lib/systemd/system/imud-device@.service",

@@ -27,7 +27,7 @@ if(FUSE3_FOUND AND FUSE3_STATIC)
                                                 Threads::Threads ${CMAKE_DL_LIBS})
 endif()
 
-# The USB cases (hid-hidapi, hid-iio, usb-replug, udev-start): a HID Sensors hub played on a
+# The USB cases (hid-hidapi, hid-iio, usb-replug, usb-hotplug, udev-start): a HID Sensors hub played on a
 # configfs HID gadget, and a MIP IMU played on a CDC-ACM gadget's tty. They need only the truth
 # log and the CSV reader under it (and MIP's checksum), not the chip models.
 add_library(kt_usb_players STATIC players/truth.cpp ${CMAKE_SOURCE_DIR}/devices/log_csv.cpp

@@ -1,4 +1,8 @@
-// imuctl devices: what the daemon has open; with --scan, the USB IMUs attached (no daemon).
+// imuctl devices: what the daemon has open; with --scan, the USB IMUs attached (no daemon);
+// with --known, the VID:PIDs imud recognises by itself.
+#include <toml++/toml.h>
+
+#include <fstream>
 #include <iostream>
 #include <memory>
 
@@ -9,9 +13,73 @@ namespace imuctl {
 
 namespace {
 
+struct ScanOptions {
+    bool scan = false, known = false;
+    std::vector<std::string> ids;              // --usb-ids
+    std::string config = "/etc/imud/imud.conf";  // its [usb] ids count as configured
+    bool config_given = false;
+};
+
+// The [usb] ids of imud.conf (imud.conf(5)); a file that is not there adds none. imuctl reads
+// only this key: the daemon checks the whole file.
+std::vector<imud::usb::UsbId> config_ids(const ScanOptions& o) {
+    if (o.config.empty()) return {};
+    if (!std::ifstream(o.config)) {
+        if (o.config_given) throw Failure(kInputError, o.config + ": cannot open");
+        return {};
+    }
+    toml::table t;
+    try {
+        t = toml::parse_file(o.config);
+    } catch (const toml::parse_error& e) {
+        throw Failure(kInputError, o.config + ":" + std::to_string(e.source().begin.line) +
+                                       ": " + std::string(e.description()));
+    }
+    std::vector<imud::usb::UsbId> out;
+    auto add = [&](const std::string& text) {
+        try {
+            for (const auto& id : imud::usb::parse_usb_ids(text)) out.push_back(id);
+        } catch (const std::invalid_argument& e) {
+            throw Failure(kInputError, o.config + ": [usb] ids: " + e.what());
+        }
+    };
+    const auto ids = t["usb"]["ids"];
+    if (const auto* a = ids.as_array()) {
+        for (const auto& e : *a)
+            if (auto v = e.value<std::string>()) add(*v);
+    } else if (auto v = ids.value<std::string>()) {
+        add(*v);
+    }
+    return out;
+}
+
+void known(const GlobalOptions& g) {
+    const auto table = imud::usb::known_usb_devices();
+    if (g.json) {
+        auto out = nlohmann::json::array();
+        for (const auto& k : table)
+            out.push_back({{"usb", imud::usb::usb_id_string(k.id)}, {"what", k.what},
+                           {"scheme", k.scheme}});
+        std::cout << nlohmann::json{{"class", "KNOWN"}, {"devices", out}}.dump() << "\n";
+        return;
+    }
+    std::vector<std::vector<std::string>> rows{{"USB", "SCHEME", "WHAT"}};
+    for (const auto& k : table) rows.push_back({imud::usb::usb_id_string(k.id), k.scheme, k.what});
+    print_table(rows);
+    std::cout << "and any USB HID Sensors hub (usage page 0x20 with an accelerometer or gyrometer)\n";
+}
+
 // Known VID:PIDs and HID Sensors hubs, each with its serial number, nodes and a URI to add.
-void scan(const GlobalOptions& g) {
-    const auto found = imud::usb::scan_usb({});
+void scan(const GlobalOptions& g, const ScanOptions& o) {
+    std::vector<imud::usb::UsbId> configured = config_ids(o);
+    for (const auto& text : o.ids) {
+        try {
+            for (const auto& id : imud::usb::parse_usb_ids(text)) configured.push_back(id);
+        } catch (const std::invalid_argument& e) {
+            throw Failure(kUsage, std::string("--usb-ids: ") + e.what());
+        }
+    }
+    const auto found = imud::usb::scan_usb(configured);
     if (g.json) {
         auto out = nlohmann::json::array();
         for (const auto& c : found) {
@@ -51,12 +119,24 @@ void scan(const GlobalOptions& g) {
 void register_devices(CLI::App& app, GlobalOptions& g) {
     auto* cmd =
         app.add_subcommand("devices", "list the daemon's devices with their state and counters");
-    auto want_scan = std::make_shared<bool>(false);
-    cmd->add_flag("--scan", *want_scan,
-                  "list attached USB IMUs (known VID:PIDs, HID Sensors hubs) without the daemon");
-    cmd->callback([&g, want_scan] {
-        if (*want_scan) {
-            scan(g);
+    auto o = std::make_shared<ScanOptions>();
+    cmd->add_flag("--scan", o->scan,
+                  "list attached USB IMUs (known and configured VID:PIDs, HID Sensors hubs) "
+                  "without the daemon");
+    cmd->add_option("--usb-ids", o->ids,
+                    "with --scan: more VID:PIDs to list, e.g. 1209:0001 (besides imud.conf's [usb] ids)");
+    cmd->add_option("--config", o->config,
+                    "with --scan: imud.conf whose [usb] ids are listed too (\"\": none)")
+        ->default_str(o->config)
+        ->each([o](const std::string&) { o->config_given = true; });
+    cmd->add_flag("--known", o->known, "list the USB VID:PIDs imud recognises by itself");
+    cmd->callback([&g, o] {
+        if (o->known) {
+            known(g);
+            return;
+        }
+        if (o->scan) {
+            scan(g, *o);
             return;
         }
         auto c = connect(g);

@@ -1,0 +1,137 @@
+# usb-hotplug: imud's own USB hotplug ([usb] hotplug = true in imud.conf), with no imud udev
+# rule and no imuctl command: the HID Sensors hub gadget of hid-hidapi is plugged into a running
+# imud that has no device. libusb (Debian's build listens to systemd-udevd's monitor, so udevd
+# runs here with Debian's own rules only) reports the arrival; imud waits for the drivers to
+# settle and opens the hub with the URI that reads it:
+#  1. hid-generic bound: hid:1209:0001:KT-HID-0001 (hidapi). A watching client gets DEVICE add;
+#     the samples are the played ones.
+#  2. Unplug: imud closes it (DEVICE remove) and saves the state keyed by the USB serial; plug
+#     in again: DEVICE add with "restored":true and the same bias.
+#  3. Unplug, load hid-sensor-hub (as udev's module autoloading would), plug in: the kernel
+#     serves the hub as IIO, and imud opens it as iio:<HID device> instead (one device, one
+#     path); the samples are the played ones.
+#  4. imud restarted with the hub attached: opened at start, without an event.
+#@ modules: dummy_hcd libcomposite usb_f_hid usbhid hid-generic hid-sensor-hub hid-sensor-accel-3d hid-sensor-gyro-3d hid-sensor-magn-3d
+#@ binaries: imud imuctl kt-hid-gadget kt-check
+#@ debs: udev
+#@ timeout: 120
+for m in hid_sensor_accel_3d hid_sensor_gyro_3d hid_sensor_magn_3d hid_sensor_trigger \
+         hid_sensor_iio_common hid_sensor_hub; do
+    [ -d "/sys/module/$m" ] && { rmmod "$m" || kt_fail "cannot unload $m (the hub would be IIO)"; }
+done
+for m in dummy_hcd libcomposite usb_f_hid usbhid hid-generic; do kt_load $m; done
+
+[ -x /lib/systemd/systemd-udevd ] || kt_fail "no systemd-udevd in the initramfs (the '#@ debs: udev' line)"
+rm -f /etc/udev/rules.d/60-imud.rules /etc/udev/rules.d/61-imud-kt.rules  # another case's
+kt_bg udevd.log /lib/systemd/systemd-udevd --resolve-names=never
+kt_wait 10 -S /run/udev/control || { cat udevd.log; kt_fail "systemd-udevd did not start: $(tail -n1 udevd.log)"; }
+udevadm control --ping || kt_fail "systemd-udevd does not answer udevadm control --ping"
+
+kt_gadget hidsens 1209 0001 KT-HID-0001 "imud kernel tier HID Sensors hub"
+f=$KT_GADGET/functions/hid.usb0
+mkdir "$f" || kt_fail "cannot make the HID function (usb_f_hid)"
+kt-hid-gadget desc desc.bin > desc.log || kt_fail "$(cat desc.log)"
+echo 16 > "$f/report_length" && echo 1 > "$f/no_out_endpoint" && cat desc.bin > "$f/report_desc" ||
+    kt_fail "cannot configure hid.usb0"
+ln -s "$f" "$KT_GADGET/configs/c.1/" || kt_fail "cannot link hid.usb0 into the configuration"
+
+printf '[usb]\nhotplug = true\n' > imud.conf
+mkdir -p state
+start_imud() {
+    rm -f "$KT_SOCK"
+    kt_bg "$1" imud -c "$KT_DIR/imud.conf" -u "" --state-dir "$KT_DIR/state" -p method=static \
+        -p static_start=0 -p static_end=1 -s "$KT_SOCK"
+    KT_IMUD_PID=$KT_PID
+    kt_wait 15 -S "$KT_SOCK" || { cat "$1"; kt_fail "imud did not listen within 15 s: $(tail -n1 "$1")"; }
+    kt_until 5 grep -q "watching USB for IMUs" "$1" || { cat "$1"; kt_fail "imud did not start its USB watcher: $(tail -n1 "$1")"; }
+}
+start_imud imud.log
+imuctl -s "$KT_SOCK" -j devices > devices.json
+grep -q '"class":"DEVICE"' devices.json && kt_fail "imud opened a device before the plug: $(cut -c1-200 devices.json)"
+kt_bg events.log imuctl -s "$KT_SOCK" -j watch --streams bias -r 1
+sleep 0.5
+
+# 1. Plug in.
+kt_gadget_bind
+kt_log "plugged in"
+kt_wait 10 -e /dev/hidg0 || kt_fail "no /dev/hidg0 after binding"
+# 40 ms between report bursts, as in hid-iio (nearest-time pairing under TCG jitter).
+kt_bg player.log kt-hid-gadget play /dev/hidg0 --truth truth.csv --period-ms 40 --ready player.ready
+kt_wait 10 -e player.ready || { cat player.log; kt_fail "player did not start: $(tail -n1 player.log)"; }
+want_uri="hid:1209:0001:KT-HID-0001"
+added() { grep -c '"event":"add"' events.log; }
+kt_until 15 grep -qF "\"uri\":\"$want_uri\"" events.log ||
+    { cat imud.log events.log; kt_fail "no DEVICE add of $want_uri within 15 s of the plug: $(grep 'USB' imud.log | tail -n1)"; }
+grep '"event":"add"' events.log | head -n1 | cut -c1-300
+grep ": opened" imud.log || kt_fail "imud did not log the opening"
+kt_wait_running 20
+kt_record 75 rec0.csv
+kt-check truth truth.csv rec0.csv --min 60 --by value > check0.txt || kt_fail "hid: after the plug: $(tail -n1 check0.txt)"
+cat check0.txt
+
+bias_of() {
+    sed -n 's/.*"class":"BIAS".*"gyro_x":\([^,]*\),"gyro_y":\([^,]*\),"gyro_z":\([^,}]*\).*/\1 \2 \3/p' "$1" | head -n1
+}
+same_bias() {
+    echo "$1 $2" | awk '{ for (i = 1; i <= 3; i++) { d = $i - $(i + 3); if (d < 0) d = -d; if (d > 1e-6) exit 1 } }'
+}
+imuctl -s "$KT_SOCK" -j bias > bias0.json || kt_fail "imuctl bias failed: $(cat bias0.json)"
+b0=$(bias_of bias0.json)
+[ -n "$b0" ] || kt_fail "no bias: $(cat bias0.json)"
+echo "$b0" | awk '{ exit !($1 != 0 || $2 != 0 || $3 != 0) }' || kt_fail "the static bias is still 0 after 75 samples"
+kt_log "bias: $b0 deg/s"
+
+# 2. Unplug: closed and saved; plug in: opened again with the saved state.
+kt_gadget_unbind
+kt_log "unplugged"
+kt_until 10 grep -q '"event":"remove"' events.log || { cat imud.log; kt_fail "no DEVICE remove within 10 s of the unplug"; }
+state_file=state/usb-KT-HID-0001-hid.json
+[ -s "$state_file" ] || kt_fail "no state saved in $state_file when the device was closed: $(ls state)"
+imuctl -s "$KT_SOCK" -j devices > devices.json
+grep -q '"class":"DEVICE"' devices.json && kt_fail "a device is still listed after the unplug: $(cut -c1-200 devices.json)"
+sleep 0.5
+kt_gadget_bind
+kt_log "plugged in again"
+two_adds() { [ "$(added)" -ge 2 ]; }
+kt_until 15 two_adds || { cat imud.log; kt_fail "no second DEVICE add within 15 s of the replug"; }
+sed -n '/"event":"remove"/,$p' events.log | grep '"event":"add"' | grep -q '"restored":true' ||
+    kt_fail "the re-added device did not restore its state: $(grep '"event":"add"' events.log | tail -n1 | cut -c1-300)"
+kt_wait_running 20
+kt_record 25 rec1-settle.csv
+kt_record 20 rec1.csv
+kt-check truth truth.csv rec1.csv --min 20 --by value > check1.txt || kt_fail "hid: after the replug: $(tail -n1 check1.txt)"
+imuctl -s "$KT_SOCK" -j bias > bias1.json
+b1=$(bias_of bias1.json)
+same_bias "$b0" "$b1" || kt_fail "bias after the replug $b1 differs from the saved $b0"
+kt_log "bias after the replug: $b1 deg/s"
+
+# 3. The kernel serves the hub as IIO: the same plug gets the iio: backend.
+kt_gadget_unbind
+removed() { grep -c '"event":"remove"' events.log; }
+two_removes() { [ "$(removed)" -ge 2 ]; }
+kt_until 10 two_removes || kt_fail "no second DEVICE remove within 10 s of the unplug"
+for m in hid-sensor-hub hid-sensor-accel-3d hid-sensor-gyro-3d hid-sensor-magn-3d; do kt_load $m; done
+kt_gadget_bind
+three_iio() { [ "$(cat /sys/bus/iio/devices/iio:device*/name 2>/dev/null | grep -cE '^(accel|gyro|magn)_3d$')" = 3 ]; }
+kt_until 10 three_iio || kt_fail "hid-sensor-hub made no accel_3d, gyro_3d and magn_3d within 10 s"
+hid_dev=$(readlink -f "$(dirname "$(grep -lx accel_3d /sys/bus/iio/devices/iio:device*/name)")" | sed 's|/HID-SENSOR.*||; s|.*/||')
+iio_uri="iio:$hid_dev"
+kt_until 15 grep -qF "\"uri\":\"$iio_uri\"" events.log ||
+    { cat imud.log; kt_fail "no DEVICE add of $iio_uri within 15 s of the plug with hid-sensor-hub: $(grep 'USB' imud.log | tail -n1)"; }
+kt_wait_running 20
+imuctl -s "$KT_SOCK" -j devices > devices3.json
+[ "$(grep -o '"class":"DEVICE"' devices3.json | wc -l)" = 1 ] || kt_fail "not one device: $(cut -c1-400 devices3.json)"
+kt_record 25 rec3-settle.csv
+kt_record 20 rec3.csv
+kt-check truth truth.csv rec3.csv --min 20 --by value > check3.txt || kt_fail "iio: after the plug: $(tail -n1 check3.txt)"
+cat check3.txt
+
+# 4. Attached at start.
+kill "$KT_IMUD_PID"
+wait "$KT_IMUD_PID"
+start_imud imud2.log
+kt_until 10 grep -q ": opened" imud2.log || { cat imud2.log; kt_fail "imud did not open the attached hub at start"; }
+kt_wait_running 20
+grep -qF "\"uri\":\"$iio_uri\"" devices.json || kt_fail "at start: not $iio_uri: $(cut -c1-300 devices.json)"
+kt_record 20 rec4.csv
+kt_log "opened at start: $(grep 'plugged in' imud2.log)"
