@@ -56,7 +56,7 @@ command fails and says so.
 
 ## imuctl devices
 
-*imuctl devices* [*--scan*]
+*imuctl devices* [*--scan* [*--usb-ids* _LIST_] [*--config* _FILE_]] [*--known*]
 
 List the daemon's devices: path, driver, state, nominal rate, whether there is
 a magnetometer, bias method, samples estimated, samples dropped in the common
@@ -72,6 +72,22 @@ With *--json*: the *DEVICES* object.
 	tty), why it is listed, and a URI for *imuctl add* or *imud.conf*(5). A
 	hub the kernel's hid-sensor-hub already serves as IIO devices is listed
 	once, with an *iio:* URI. With *--json*: a *SCAN* object.
+
+*--usb-ids* _LIST_
+	With *--scan*: more VID:PIDs (hex, comma or space separated, e.g.
+	*1209:0001,0403:6001*) to list as "configured", besides the *ids* of the
+	*[usb]* table of imud.conf. A malformed entry is an error (exit 2).
+
+*--config* _FILE_
+	With *--scan*: the imud.conf whose *[usb]* *ids* are listed as
+	"configured" (default _/etc/imud/imud.conf_; a missing default file adds
+	none, a missing or malformed named file is an error, exit 3; "" reads
+	none). Only that key is read.
+
+*--known*
+	List the VID:PIDs imud recognises by itself (the HID vendor profiles) and
+	the scheme that reads each; any USB HID Sensors hub is recognised too.
+	With *--json*: a *KNOWN* object.
 
 ## imuctl watch
 

@@ -212,6 +212,25 @@ shows what the add step printed. A device that vanishes without udev (a
 reset, a cable fault) is handled by the daemon itself: it reports *vanished*,
 keeps its state and reopens it when the node returns.
 
+*imud's own USB hotplug*: with *hotplug = true* in the *[usb]* table of
+*imud.conf*(5), imud watches USB itself (libusb hotplug; Debian's libusb
+takes its events from systemd-udevd, which must run). A device that is
+plugged in, or is attached when imud starts, is opened when it is an IMU
+imud can read without being told the protocol: a HID Sensors hub (as
+*hid:*_VID_*:*_PID_*:*_serial_, or as *iio:*_HID device_ when the kernel's
+hid-sensor-hub serves it), a HID vendor profile (*imuctl devices --known*),
+or one of the *[usb]* *ids* with such reports. imud waits until the
+device's nodes have stopped changing (the kernel binds hid-generic or
+hid-sensor-hub first) and retries a failed open for 15 s. When the device
+leaves, imud closes it (DEVICE *remove*; the state is saved under the USB
+serial number and restored at the next plug). Serial devices are left to the
+udev rules above, which name their protocol, and a device already open
+(configured, or added by udev) is not opened twice. imud opens these devices
+as its *user*: _61-imud-hidraw.rules_ gives the hidraw nodes of the known
+VID:PIDs to group imud; give other nodes the same group in a drop-in, e.g.
+*SUBSYSTEM=="hidraw", ATTRS{idVendor}=="1209", ATTRS{idProduct}=="0001",
+GROUP="imud", MODE="0660"*.
+
 # DEVICE URIS
 
 	_scheme_*:*[_path_][*?*_key_*=*_value_[*&*_key_*=*_value_]...]

@@ -102,6 +102,29 @@ default, then the top-level *[estimator]* table, then *--param*, then the
 device's own *[device.estimator]* table. *rate_hz* is set from the device's
 nominal rate before any of them.
 
+# THE [usb] TABLE
+
+```
+[usb]
+hotplug = true
+ids = ["1209:0001", "054c:0ce6"]
+```
+
+*hotplug* = _boolean_
+	When true, imud watches USB itself (libusb hotplug) and opens every IMU
+	it can read that is plugged in or attached at start: HID Sensors hubs,
+	the HID vendor profiles (*imuctl devices --known*) and the devices of
+	*ids*, through *hid:* or, when the kernel serves the hub as IIO,
+	*iio:*. It closes them again when they leave. Serial devices are left to
+	udev (see *imud*(8), HOTPLUG). Default: false (udev and *imuctl add*
+	only). Changing it needs a restart.
+
+*ids* = _array of strings_
+	More USB VID:PIDs (hex, e.g. "1209:0001"; a string may hold a comma or
+	space separated list) that are IMUs: listed by *imuctl devices --scan*
+	and, with *hotplug*, opened when their HID reports can be read. A
+	malformed entry is an error at start, with its line.
+
 # ESTIMATOR PARAMETERS
 
 All values are SI units: s, rad, rad/s, m/s^2, uT. The range is inclusive. The

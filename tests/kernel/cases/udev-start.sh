@@ -28,10 +28,7 @@ ACTION=="remove", SUBSYSTEM=="tty", KERNEL=="ttyACM*", \\
   RUN+="/bin/sh -c '/kt/bin/imuctl --socket $KT_SOCK hotplug remove \$devnode >> $KT_DIR/hotplug.log 2>&1'"
 EOF
 cat /etc/udev/rules.d/61-imud-kt.rules
-kt_bg udevd.log /lib/systemd/systemd-udevd --resolve-names=never
-kt_wait 10 -S /run/udev/control || { cat udevd.log; kt_fail "systemd-udevd did not start: $(tail -n1 udevd.log)"; }
-udevadm control --ping || kt_fail "systemd-udevd does not answer udevadm control --ping"
-kt_log "systemd-udevd $(udevadm --version) running"
+kt_start_udevd
 
 kt_start_imud
 kt_gadget mip 199b 3065 KT-MIP-0001 "imud kernel tier 3DM-GX5 (MIP)"

@@ -21,11 +21,8 @@ for m in hid_sensor_accel_3d hid_sensor_gyro_3d hid_sensor_magn_3d hid_sensor_tr
 done
 for m in dummy_hcd libcomposite usb_f_hid usbhid hid-generic; do kt_load $m; done
 
-[ -x /lib/systemd/systemd-udevd ] || kt_fail "no systemd-udevd in the initramfs (the '#@ debs: udev' line)"
 rm -f /etc/udev/rules.d/60-imud.rules /etc/udev/rules.d/61-imud-kt.rules  # another case's
-kt_bg udevd.log /lib/systemd/systemd-udevd --resolve-names=never
-kt_wait 10 -S /run/udev/control || { cat udevd.log; kt_fail "systemd-udevd did not start: $(tail -n1 udevd.log)"; }
-udevadm control --ping || kt_fail "systemd-udevd does not answer udevadm control --ping"
+kt_start_udevd
 
 kt_gadget hidsens 1209 0001 KT-HID-0001 "imud kernel tier HID Sensors hub"
 f=$KT_GADGET/functions/hid.usb0
@@ -62,6 +59,7 @@ want_uri="hid:1209:0001:KT-HID-0001"
 added() { grep -c '"event":"add"' events.log; }
 kt_until 15 grep -qF "\"uri\":\"$want_uri\"" events.log ||
     { cat imud.log events.log; kt_fail "no DEVICE add of $want_uri within 15 s of the plug: $(grep 'USB' imud.log | tail -n1)"; }
+kt_log "DEVICE add seen"
 grep '"event":"add"' events.log | head -n1 | cut -c1-300
 grep ": opened" imud.log || kt_fail "imud did not log the opening"
 kt_wait_running 20
@@ -134,4 +132,4 @@ kt_until 10 grep -q ": opened" imud2.log || { cat imud2.log; kt_fail "imud did n
 kt_wait_running 20
 grep -qF "\"uri\":\"$iio_uri\"" devices.json || kt_fail "at start: not $iio_uri: $(cut -c1-300 devices.json)"
 kt_record 20 rec4.csv
-kt_log "opened at start: $(grep 'plugged in' imud2.log)"
+kt_log "opened at start: $(grep ': opened' imud2.log)"

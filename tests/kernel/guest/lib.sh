@@ -183,6 +183,18 @@ kt_usb_node() {
     return 1
 }
 
+# kt_start_udevd: runs Debian's systemd-udevd (the case needs '#@ debs: udev') in the background
+# until the case ends; returns once it answers. A control socket left by an earlier case's
+# udevd is removed first, or the wait would end before this one listens.
+kt_start_udevd() {
+    [ -x /lib/systemd/systemd-udevd ] || kt_fail "no systemd-udevd in the initramfs (the '#@ debs: udev' line)"
+    rm -f /run/udev/control
+    kt_bg "$KT_DIR/udevd.log" /lib/systemd/systemd-udevd --resolve-names=never
+    kt_until 10 udevadm control --ping 2>/dev/null ||
+        { cat "$KT_DIR/udevd.log"; kt_fail "systemd-udevd does not answer udevadm control --ping: $(tail -n1 "$KT_DIR/udevd.log")"; }
+    kt_log "systemd-udevd $(udevadm --version) running"
+}
+
 # kt_until SECONDS CMD ARGS...: runs CMD every 0.1 s until it succeeds; false after SECONDS.
 # (kt_wait's arguments are expanded once; this re-runs the command.)
 kt_until() {
