@@ -31,19 +31,29 @@ std::optional<MagCalibration> fit_mag_calibration(const std::vector<Eigen::Vecto
     if (!(scale > 0)) return fail(why, "all points are identical");
 
     // a x² + b y² + c z² + 2d xy + 2e xz + 2f yz + 2g x + 2h y + 2i z = 1
-    const auto n = static_cast<Eigen::Index>(points.size());
-    Eigen::MatrixXd d(n, 9);
-    for (Eigen::Index k = 0; k < n; ++k) {
-        const Eigen::Vector3d p = (points[static_cast<std::size_t>(k)] - mean) / scale;
-        d.row(k) << p.x() * p.x(), p.y() * p.y(), p.z() * p.z(), 2 * p.x() * p.y(), 2 * p.x() * p.z(),
+    // Least squares through the 9x9 normal equations: the points are centred and scaled, so
+    // squaring the condition number costs little, and a fixed-size pivoted LDLT compiles in
+    // half the time of a dynamic SVD. A spread of D beyond 1e12 (the SVD's 1e-6 on singular
+    // values, squared) means the points do not pin down all nine coefficients.
+    using Mat9 = Eigen::Matrix<double, 9, 9>;
+    using Vec9 = Eigen::Matrix<double, 9, 1>;
+    Mat9 m = Mat9::Zero();
+    Vec9 rhs_ls = Vec9::Zero();
+    for (const auto& q : points) {
+        const Eigen::Vector3d p = (q - mean) / scale;
+        Vec9 row;
+        row << p.x() * p.x(), p.y() * p.y(), p.z() * p.z(), 2 * p.x() * p.y(), 2 * p.x() * p.z(),
             2 * p.y() * p.z(), 2 * p.x(), 2 * p.y(), 2 * p.z();
+        m.selfadjointView<Eigen::Lower>().rankUpdate(row);
+        rhs_ls += row;
     }
-    Eigen::JacobiSVD<Eigen::MatrixXd> svd(d, Eigen::ComputeThinU | Eigen::ComputeThinV);
-    const auto& sv = svd.singularValues();
-    if (!(sv(8) > 1e-6 * sv(0))) {
+    m = m.selfadjointView<Eigen::Lower>();
+    const Eigen::LDLT<Mat9> normal(m);
+    const Vec9 dvec = normal.vectorD();
+    if (normal.info() != Eigen::Success || !(dvec.minCoeff() > 1e-12 * dvec.maxCoeff())) {
         return fail(why, "points do not span an ellipsoid (rotate the sensor through more orientations)");
     }
-    const Eigen::VectorXd v = svd.solve(Eigen::VectorXd::Ones(n));
+    const Vec9 v = normal.solve(rhs_ls);
     Eigen::Matrix3d a;
     a << v(0), v(3), v(4), v(3), v(1), v(5), v(4), v(5), v(2);
     const Eigen::Vector3d g(v(6), v(7), v(8));
