@@ -15,6 +15,7 @@ nlohmann::json device_json(const DeviceView& v, const char* event) {
                         {"method", v.method},     {"samples", v.samples},
                         {"dropped", v.dropped},   {"rejected", v.rejected},
                         {"restored", v.restored}};
+    j["measured_rate"] = std::round(v.measured_rate_hz * 100) / 100;
     if (!v.info.model.empty()) j["model"] = v.info.model;
     if (!v.status.message.empty()) j["message"] = v.status.message;
     if (!v.stats.empty()) j["stats"] = v.stats;

@@ -1,5 +1,6 @@
 #include "daemon/device_manager.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
@@ -19,6 +20,7 @@ struct DeviceManager::Slot {
     est::Params params;
     est::Estimator estimator;
     double rate_hz = 0;
+    double dt_avg_s = 0;  // smoothed sample interval, for the measured rate
     std::int64_t last_t_ns = 0;
     bool have_last = false;
     bool restored = false;
@@ -170,6 +172,7 @@ bool DeviceManager::remove(const std::string& name) {
         }
     }
     gone->status.state = DeviceState::stopped;
+    gone->status.message = "removed";  // not the last state's reason ("reconnected", ...)
     if (events_) events_(device_event_line(view_locked(*gone), "remove"));
     return true;
 }
@@ -198,6 +201,7 @@ DeviceView DeviceManager::view_locked(const Slot& s) const {
     v.name = s.name;
     v.info = s.info;
     v.info.rate_hz = s.rate_hz;
+    v.measured_rate_hz = s.dt_avg_s > 0 ? 1.0 / s.dt_avg_s : 0.0;
     v.status = s.status;
     v.method = est::method_name(s.params.method);
     v.samples = s.samples;
@@ -248,6 +252,7 @@ void DeviceManager::drain_status_locked() {
                 st.message += "; saving its state failed: " + std::string(e.what());
             }
         }
+        if (st.state != DeviceState::running) s.dt_avg_s = 0;  // a stale rate is worse than none
         s.status = st;
         if (changed && events_) events_(device_event_line(view_locked(s), "state"));
     }
@@ -275,6 +280,10 @@ void DeviceManager::run_batch(
         in.temp_c = smp.temp_c;
         est::Output out = s.estimator.update(in);
         ++s.samples;
+        // Measured rate: the interval smoothed over about a second (gaps of a vanish skipped).
+        if (in.dt > 0 && in.dt < 5)
+            s.dt_avg_s = s.dt_avg_s > 0 ? s.dt_avg_s + std::min(1.0, in.dt) * (in.dt - s.dt_avg_s)
+                                        : in.dt;
         if (out.rejected) ++s.rejected;
 
         ipc::SampleReport r;
@@ -297,7 +306,8 @@ void DeviceManager::run_batch(
         r.stationary = out.stationary;
         r.mag_disturbed = out.mag_disturbed;
         r.method = est::method_name(s.params.method);
-        if (publish) publish(r, s.rate_hz);
+        // WATCH rate decimation needs a rate: the nominal one, else the measured one.
+        if (publish) publish(r, s.rate_hz > 0 ? s.rate_hz : (s.dt_avg_s > 0 ? 1.0 / s.dt_avg_s : 0.0));
         s.latest = std::move(r);
     }
     for (auto& s : slots_)

@@ -749,7 +749,12 @@ state.
 :  Yes
 :  number
 :  Hz
-:  nominal output rate
+:  nominal output rate (0 when the device does not say)
+|  measured_rate
+:  Yes
+:  number
+:  Hz
+:  rate of the sample timestamps over about 1 s (0 while not running); WATCH rate decimates by it when rate is 0
 |  has_mag
 :  Yes
 :  boolean

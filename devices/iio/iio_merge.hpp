@@ -1,10 +1,12 @@
 // Merging the readings of the iio:devices of one IMU into Samples.
 // One device with accel and anglvel: each reading is one Sample. Several devices (hid-sensor-hub:
 // accel_3d, gyro_3d, magn_3d each with its own buffer and timestamps): the lead stream (the one
-// with a gyro, else the accelerometer) makes one Sample per reading; the other inertial stream's
-// reading nearest in time to it (of its last 32, and within `hold_ns`) fills its fields and sets
-// their valid bit (a reading may serve two Samples when the lead runs faster); a
-// magnetometer reading is attached once, with kHasMag, to the lead Sample nearest in time.
+// with a gyro, else the accelerometer) makes one Sample per reading, held until the next lead
+// reading so that the other streams' readings of the same instant have been read too. The
+// other inertial stream's reading nearest to the lead time plus that stream's learned offset
+// (of its last 32, and within `hold_ns`) fills its fields and sets their valid bit (a reading
+// may serve two Samples when the lead runs faster); a magnetometer reading is attached once,
+// with kHasMag, to the lead Sample nearest in time.
 // Pure: no clock, no I/O.
 #pragma once
 
@@ -32,18 +34,21 @@ public:
     /// before the lead one for readings taken in the same poll round.
     void push(std::size_t i, const Reading& r, std::vector<Sample>& out);
 
-    /// Emits what is still held (a lead Sample waiting for a later magnetometer reading).
+    /// Emits what is still held (the last lead Sample, waiting for its partners).
     void flush(std::vector<Sample>& out);
 
     std::uint64_t mag_dropped() const { return mag_dropped_; }
 
 private:
+    void pair_inertial(Sample& s);
+    void release(std::int64_t next_t_ns, std::vector<Sample>& out);
+
     std::size_t lead_ = 0;
-    bool mag_stream_ = false;  // a non-lead stream delivers the magnetometer
     std::int64_t hold_ns_;
     std::vector<std::deque<Reading>> recent_;  // per non-lead stream, its last readings
+    std::vector<std::int64_t> offset_;         // per non-lead stream: its t minus the lead's
     std::deque<Reading> mags_;                 // magnetometer readings not yet attached
-    bool pending_ = false;  // a lead Sample held back one reading for its magnetometer
+    bool pending_ = false;  // a lead Sample held back one reading for its partners
     Sample pending_sample_;
     std::uint64_t mag_dropped_ = 0;
 };

@@ -72,6 +72,35 @@ class SerialTest(DaemonTest):
         self.assertGreaterEqual(devs[0]["stats"]["reconnects"], 1)
         feeder.unplug()
 
+    def test_a_device_without_a_nominal_rate_reports_the_measured_one_and_watch_decimates_by_it(self):
+        link = os.path.join(self.tmp, "ttyRATE")
+        feeder = Feeder(link)  # two frames per ~10 ms write: 150-200 Hz
+        self.addCleanup(feeder.unplug)
+        d = self.daemon(devices=["serial:%s?protocol=vectornav&baud=115200" % link])
+        time.sleep(1.5)
+        dev = Client(d.socket).request("?DEVICES;", "DEVICES")["devices"][0]
+        self.assertEqual(dev["rate"], 0.0)
+        self.assertGreater(dev["measured_rate"], 80)
+        self.assertLess(dev["measured_rate"], 260)
+        c = Client(d.socket)
+        c.request('?WATCH={"enable":true,"raw":true,"corrected":false,"attitude":false,"rate":10};', "WATCH")
+        c.until("IMU")
+        n, end = 0, time.monotonic() + 1.0
+        while time.monotonic() < end:
+            o = c.read(max(0.01, end - time.monotonic()))
+            n += o is not None and o.get("class") == "IMU"
+        self.assertGreaterEqual(n, 4)
+        self.assertLessEqual(n, 25)  # not decimated: ~150-200
+        c.close()
+
+        w = Client(d.socket)
+        w.request('?WATCH={"enable":true,"raw":false,"corrected":false,"attitude":false};', "WATCH")
+        Client(d.socket).request('?REMOVE={"device":"%s"};' % link, "DEVICE")
+        gone = w.until("DEVICE", pred=lambda o: o.get("event") == "remove")
+        self.assertEqual(gone["message"], "removed")
+        self.assertEqual(gone["state"], "stopped")
+        w.close()
+
     def test_removed_then_added_again_restores_the_saved_bias(self):
         link = os.path.join(self.tmp, "ttyIMU")
         feeder = Feeder(link)

@@ -50,6 +50,8 @@ TEST(Merger, GyroLeadsAndTakesTheNearestAccel) {
     for (int k = 0; k < 5; ++k) m.push(0, acc(k * 10 * kMs + 1 * kMs, k), out);  // read ahead
     EXPECT_TRUE(out.empty());
     for (int k = 0; k < 5; ++k) m.push(1, gyr(k * 10 * kMs, 100 + k), out);
+    ASSERT_EQ(out.size(), 4u);  // the last one waits for its partners
+    m.flush(out);
     ASSERT_EQ(out.size(), 5u);
     for (int k = 0; k < 5; ++k) {
         EXPECT_EQ(out[k].t_ns, k * 10 * kMs);
@@ -59,8 +61,49 @@ TEST(Merger, GyroLeadsAndTakesTheNearestAccel) {
     }
     // An accelerometer that stopped: beyond hold_ns the sample has the gyro alone.
     m.push(1, gyr(200 * kMs, 7), out);
+    m.flush(out);
     ASSERT_EQ(out.size(), 6u);
     EXPECT_EQ(out[5].valid, kHasGyr);
+}
+
+// The accelerometer's reading of an instant is read after the gyro's (separate fds, and
+// hid-sensor-hub's reports of one burst arrive a few ms apart): held one lead reading, the
+// Sample still gets its own accelerometer reading, not the one of the period before.
+TEST(Merger, APartnerReadAfterTheLeadStillPairs) {
+    Merger m({kHasAcc, kHasGyr}, 60 * kMs);
+    std::vector<Sample> out;
+    for (int k = 0; k < 20; ++k) {
+        m.push(1, gyr(k * 20 * kMs, k), out);
+        m.push(0, acc(k * 20 * kMs + 9 * kMs, k), out);  // 0.45 of a period behind
+    }
+    m.flush(out);
+    ASSERT_EQ(out.size(), 20u);
+    for (int k = 0; k < 20; ++k) EXPECT_EQ(out[k].acc[0], out[k].gyr[0]) << k;
+}
+
+// Stamps that jitter by up to 0.4 of a period around a steady offset of 0.3: the offset is
+// learned, so every reading finds its partner though many lie nearer the neighbour's time.
+TEST(Merger, ASteadyOffsetUnderJitterIsLearned) {
+    Merger m({kHasAcc, kHasGyr}, 60 * kMs);
+    std::vector<Sample> out;
+    std::uint32_t seed = 7;
+    auto jitter = [&] {  // uniform in [-8, 8] ms
+        seed = seed * 1664525u + 1013904223u;
+        return static_cast<std::int64_t>(seed >> 8) % (16 * kMs + 1) - 8 * kMs;
+    };
+    int nearer_the_neighbour = 0;
+    for (int k = 0; k < 200; ++k) {
+        const std::int64_t t = k * 20 * kMs, ta = t + 6 * kMs + jitter();
+        nearer_the_neighbour += std::llabs(ta - t) > std::llabs(ta - (t + 20 * kMs));
+        m.push(1, gyr(t, k), out);
+        m.push(0, acc(ta, k), out);
+    }
+    m.flush(out);
+    ASSERT_EQ(out.size(), 200u);
+    EXPECT_GT(nearer_the_neighbour, 10);  // the plain nearest-time rule would mis-pair these
+    int wrong = 0;
+    for (std::size_t k = 20; k < out.size(); ++k) wrong += out[k].acc[0] != out[k].gyr[0];
+    EXPECT_EQ(wrong, 0);
 }
 
 TEST(Merger, MagnetometerGoesOnceToTheNearestSample) {

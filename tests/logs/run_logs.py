@@ -321,6 +321,9 @@ class Run:
                     out.append("# runner: t_ns of %s seq %d does not increase" % (dev, obj["seq"]))
                 last_t[dev] = t
                 text = re.sub(r',"t_ns":\d+|"t_ns":\d+,', "", text, count=1)
+            if cls in ("DEVICE", "DEVICES"):
+                # From the sample times, which depend on when the reads happened: zero or not.
+                text = re.sub(r'"measured_rate":(?!0\.0[,}])[0-9.e+-]+', '"measured_rate":@RATE@', text)
             if cls == "DEVICE" and obj.get("state") == "silent":
                 # Sent by a timer: the counters depend on how much had arrived by then.
                 text = re.sub(r',"samples":\d+|"samples":\d+,', "", text, count=1)

@@ -2,6 +2,7 @@
 // with --known, the VID:PIDs imud recognises by itself.
 #include <toml++/toml.h>
 
+#include <cmath>
 #include <fstream>
 #include <iostream>
 #include <memory>
@@ -147,8 +148,14 @@ void register_devices(CLI::App& app, GlobalOptions& g) {
         }
         std::vector<std::vector<std::string>> rows{
             {"PATH", "DRIVER", "STATE", "RATE/Hz", "MAG", "METHOD", "SAMPLES", "DROPPED", "ID"}};
+        // Nominal rate; "~N" measured from the sample times where the device has no nominal one.
+        auto rate = [](const nlohmann::json& d) {
+            const double measured = d.value("measured_rate", 0.0);
+            if (d.value("rate", 0.0) > 0 || measured <= 0) return cell(d["rate"]);
+            return "~" + cell(nlohmann::json(std::round(measured * 10) / 10));
+        };
         for (const auto& d : reply["devices"])
-            rows.push_back({cell(d["path"]), cell(d["driver"]), cell(d["state"]), cell(d["rate"]),
+            rows.push_back({cell(d["path"]), cell(d["driver"]), cell(d["state"]), rate(d),
                             d.value("has_mag", false) ? "yes" : "no", cell(d["method"]),
                             cell(d["samples"]), cell(d["dropped"]), cell(d["id"])});
         print_table(rows);
