@@ -11,3 +11,8 @@ add_library(imud_devices STATIC ${IMUD_DEVICES_SOURCES})
 target_include_directories(imud_devices PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(imud_devices PUBLIC Threads::Threads nlohmann_json::nlohmann_json
                       PRIVATE PkgConfig::GPIODCXX PkgConfig::HIDAPI PkgConfig::LIBUSB)
+# Unity builds (tools/test.sh): look-alike chips (AK8963 / AK09916, MPU / ICM-20948) name their
+# registers alike in file-local constants, so these two are compiled on their own.
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/chips/invensense/ak8963.cpp
+                            ${CMAKE_CURRENT_SOURCE_DIR}/chips/invensense/inv_mpu_core.cpp
+                            PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)

@@ -1,4 +1,5 @@
 #include "devices/log_csv.hpp"
+#include "devices/units.hpp"
 
 #include <algorithm>
 #include <charconv>
@@ -11,8 +12,6 @@ namespace imud {
 namespace {
 
 constexpr std::size_t kChunkBytes = 1u << 16;
-constexpr double kStandardGravity = 9.80665;  // m/s² per g, for the Fusion format
-constexpr double kDegToRad = std::numbers::pi / 180.0;
 
 std::string_view trim(std::string_view s) {
     while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);

@@ -21,6 +21,7 @@ std::optional<Method> parse_method(std::string_view name);
 inline constexpr Method kDefaultMethod = Method::hybrid;
 
 inline constexpr double kDegToRad = 0.017453292519943295;
+inline constexpr double kRadToDeg = 57.29577951308232;
 
 struct Params {
     Method method = kDefaultMethod;

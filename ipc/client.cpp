@@ -1,5 +1,6 @@
 // Blocking client: buffers partial lines, sets aside objects request() was not waiting for.
 #include "ipc/client.hpp"
+#include "ipc/sys_error.hpp"
 
 #include <poll.h>
 #include <sys/socket.h>
@@ -12,10 +13,6 @@
 
 namespace imud::ipc {
 namespace {
-
-std::system_error sys_error(int err, const std::string& what) {
-    return std::system_error(err, std::generic_category(), what);
-}
 
 using Clock = std::chrono::steady_clock;
 

@@ -7,6 +7,7 @@
 
 #include "ipc/peer.hpp"
 #include "ipc/socket_file.hpp"
+#include "ipc/sys_error.hpp"
 #include "ipc/watch.hpp"
 
 #include <fcntl.h>
@@ -31,9 +32,11 @@ namespace {
 constexpr gid_t kNoGroup = static_cast<gid_t>(-1);
 constexpr std::size_t kReadChunk = 4096;
 
-std::system_error sys_error(int err, const std::string& what) {
-    return std::system_error(err, std::generic_category(), what);
-}
+
+}  // namespace
+
+// Named, not anonymous: Server::Impl (a type with linkage) holds these.
+namespace detail {
 
 struct Conn {
     int fd = -1;  // closed (and set to -1) under mu
@@ -58,7 +61,8 @@ struct Conn {
     std::size_t pending() const { return out.size() - out_off; }
 };
 
-}  // namespace
+}  // namespace detail
+using detail::Conn;
 
 struct Server::Impl {
     ServerOptions opt;

@@ -10,13 +10,10 @@
 #include <system_error>
 
 #include "ipc/peer.hpp"
+#include "ipc/sys_error.hpp"
 
 namespace imud::ipc {
 namespace {
-
-std::system_error sys_error(int err, const std::string& what) {
-    return std::system_error(err, std::generic_category(), what);
-}
 
 // True when a server accepts connections on `path`; false when the socket is stale.
 bool someone_listens(const std::string& path) {

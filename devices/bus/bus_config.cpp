@@ -5,6 +5,7 @@
 #include "devices/bus/bus_device.hpp"
 #include "devices/bus/i2c_bus.hpp"
 #include "devices/bus/spi_bus.hpp"
+#include "devices/format_number.hpp"
 
 namespace imud {
 namespace {
@@ -12,12 +13,6 @@ namespace {
 constexpr const char* kCommonKeys[] = {"chip", "drdy", "edge", "rate", "reconnect"};
 constexpr const char* kI2cKeys[] = {"addr"};
 constexpr const char* kSpiKeys[] = {"speed", "mode", "aux"};
-
-std::string hex2(unsigned v) {
-    char buf[8];
-    std::snprintf(buf, sizeof buf, "0x%02x", v & 0xffu);
-    return buf;
-}
 
 std::string known_chips(const std::vector<chips::ChipEntry>& table) {
     std::string s;
@@ -123,7 +118,7 @@ std::unique_ptr<Device> make_bus_device(const DeviceUri& uri,
     // Bus node, address and chip: survives a reboot, and a replug as long as the adapter
     // number does not change.
     info.stable_id = cfg.spi ? cfg.path + "/" + cfg.chip->name
-                             : cfg.path + "@" + hex2(cfg.address) + "/" + cfg.chip->name;
+                             : cfg.path + "@" + format_hex_byte(cfg.address) + "/" + cfg.chip->name;
 
     BusDevice::ChipFactory make_chip = [cfg]() {
         chips::ChipArgs args;

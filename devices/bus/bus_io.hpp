@@ -10,12 +10,6 @@
 
 namespace imud::bus {
 
-inline std::string hex2(unsigned v) {
-    char buf[8];
-    std::snprintf(buf, sizeof buf, "0x%02x", v & 0xffu);
-    return buf;
-}
-
 inline int xioctl(int fd, unsigned long req, void* arg) {
     int r;
     do r = ::ioctl(fd, req, arg);

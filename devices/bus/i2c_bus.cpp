@@ -9,6 +9,7 @@
 #include <cstring>
 
 #include "devices/bus/bus_io.hpp"
+#include "devices/format_number.hpp"
 
 namespace imud::bus {
 namespace {
@@ -74,7 +75,7 @@ std::vector<TransferChunk> split_transfer(std::uint8_t reg, std::size_t n, std::
         const std::size_t start = std::size_t{reg} + off;
         if (start > 0xff)
             throw BusError(who + ": transfer of " + std::to_string(n) + " bytes from register " +
-                           hex2(reg) + " runs past register 0xff when split into " +
+                           format_hex_byte(reg) + " runs past register 0xff when split into " +
                            std::to_string(max) + "-byte pieces");
         out.push_back({static_cast<std::uint8_t>(start), off, std::min(max, n - off)});
     }
@@ -167,7 +168,7 @@ i2c_smbus_ioctl_data smbus_byte_write(std::uint8_t reg, std::uint8_t value, i2c_
 }
 
 std::string i2c_bus_name(const std::string& path, std::uint8_t address) {
-    return path + "@" + hex2(address);
+    return path + "@" + format_hex_byte(address);
 }
 
 I2cBus::I2cBus(std::string path, std::uint8_t address, BusQuirks quirks)
@@ -210,7 +211,7 @@ I2cBus::~I2cBus() {
 
 void I2cBus::fail(const char* what, std::uint8_t reg, std::size_t n, int err) const {
     throw BusError(name_ + ": " + what + " of " + std::to_string(n) + " byte" +
-                   (n == 1 ? "" : "s") + " at register " + hex2(reg) + " failed (" +
+                   (n == 1 ? "" : "s") + " at register " + format_hex_byte(reg) + " failed (" +
                    i2c_mode_name(std::string_view(what) == "read" ? read_mode_ : write_mode_) +
                    "): " + std::strerror(err));
 }
@@ -251,7 +252,7 @@ void I2cBus::read_chunk(std::uint8_t reg, std::span<std::uint8_t> out) {
             auto a = smbus_block_read(wire, static_cast<std::uint8_t>(out.size()), d);
             if (xioctl(fd_, I2C_SMBUS, &a) < 0) fail("read", reg, out.size(), errno);
             if (d.block[0] != out.size())
-                throw BusError(name_ + ": short SMBus block read at register " + hex2(reg) + ": " +
+                throw BusError(name_ + ": short SMBus block read at register " + format_hex_byte(reg) + ": " +
                                std::to_string(d.block[0]) + " of " + std::to_string(out.size()) +
                                " bytes");
             std::memcpy(out.data(), &d.block[1], out.size());

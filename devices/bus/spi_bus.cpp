@@ -10,6 +10,7 @@
 
 #include "devices/bus/bus_io.hpp"  // split_transfer, wire_register: the same on both buses
 #include "devices/bus/i2c_bus.hpp"
+#include "devices/format_number.hpp"
 
 namespace imud::bus {
 namespace {}  // namespace
@@ -101,7 +102,7 @@ void SpiBus::transfer(std::vector<std::uint8_t>& tx, std::vector<std::uint8_t>& 
             r < 0 ? std::strerror(errno)
                   : "moved " + std::to_string(r) + " of " + std::to_string(tx.size()) + " bytes";
         throw BusError(path_ + ": " + what + " of " + std::to_string(n) + " byte" +
-                       (n == 1 ? "" : "s") + " at register " + hex2(reg) + " failed: " + why);
+                       (n == 1 ? "" : "s") + " at register " + format_hex_byte(reg) + " failed: " + why);
     }
 }
 

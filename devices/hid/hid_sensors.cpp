@@ -1,4 +1,6 @@
 #include "devices/hid/hid_sensors.hpp"
+#include "devices/format_number.hpp"
+#include "devices/units.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -8,14 +10,7 @@
 namespace imud::hid {
 namespace {
 
-constexpr double kStandardGravity = 9.80665;         // m/s² per g
 constexpr std::uint32_t kPowerUndefined = 0x200850;  // first of the Power State selectors
-
-std::string hex(std::uint32_t v) {
-    char buf[16];
-    std::snprintf(buf, sizeof buf, "0x%x", static_cast<unsigned>(v));
-    return buf;
-}
 
 std::uint32_t collection_usage(SensorKind k) {
     switch (k) {
@@ -144,8 +139,8 @@ SensorLayout find_sensors(Descriptor d) {
             auto r = find_variable(d, ReportType::input, phys, x + a);
             if (!r)
                 throw DescriptorError(std::string("HID report descriptor: ") + sensor_kind_name(k) +
-                                      " (" + hex(phys) + ") has axis X but no " +
-                                      (a == 1 ? "Y (" : "Z (") + hex(x + a) + ")");
+                                      " (" + format_hex(phys) + ") has axis X but no " +
+                                      (a == 1 ? "Y (" : "Z (") + format_hex(x + a) + ")");
             s.axes[a] = *r;
         }
         const Field& fx = d.fields[s.axes[0].field];
@@ -160,7 +155,7 @@ SensorLayout find_sensors(Descriptor d) {
         const auto base = unit_base(k, fx.unit);
         if (!base)
             throw DescriptorError(std::string("HID report descriptor: ") + sensor_kind_name(k) +
-                                  " uses unit " + hex(fx.unit) + ", which imud cannot convert");
+                                  " uses unit " + format_hex(fx.unit) + ", which imud cannot convert");
         s.scale = *base * std::pow(10.0, fx.unit_exponent);
 
         s.interval = find_variable(d, ReportType::feature, phys, kUsageReportInterval);

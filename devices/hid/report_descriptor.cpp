@@ -1,4 +1,5 @@
 #include "devices/hid/report_descriptor.hpp"
+#include "devices/format_number.hpp"
 
 #include <string>
 
@@ -66,16 +67,6 @@ struct Locals {
         max.reset();
     }
 };
-
-std::string hex(unsigned v) {
-    static const char* digits = "0123456789abcdef";
-    std::string out;
-    do {
-        out.insert(out.begin(), digits[v & 0xF]);
-        v >>= 4;
-    } while (v != 0);
-    return "0x" + (out.size() % 2 ? "0" + out : out);
-}
 
 std::uint32_t resolve(const LocalUsage& u, std::uint32_t page) {
     return u.extended ? u.value : (page << 16) | (u.value & 0xFFFF);
@@ -251,7 +242,7 @@ void Parser::global_item(unsigned tag, std::uint32_t udata, std::int64_t sdata, 
             stack_.pop_back();
             break;
         default:
-            fail("unknown global item tag " + hex(tag));
+            fail("unknown global item tag " + format_hex(tag, 2));
     }
 }
 
@@ -308,7 +299,7 @@ Descriptor Parser::run() {
         const unsigned type = (prefix >> 2) & 0x3u;
         const unsigned tag = prefix >> 4;
         if (in_.size() - pos - 1 < size)
-            fail("truncated item " + hex(prefix) + " (" + std::to_string(size) +
+            fail("truncated item " + format_hex(prefix, 2) + " (" + std::to_string(size) +
                  " data bytes announced, " + std::to_string(in_.size() - pos - 1) + " left)");
         std::uint32_t udata = 0;
         for (unsigned i = 0; i < size; ++i) udata |= std::uint32_t{in_[pos + 1 + i]} << (8 * i);

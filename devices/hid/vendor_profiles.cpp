@@ -1,12 +1,11 @@
 #include "devices/hid/vendor_profiles.hpp"
+#include "devices/units.hpp"
 
 #include <numbers>
 
 namespace imud::hid {
 namespace {
 
-constexpr double kG = 9.80665;
-constexpr double kDegToRad = std::numbers::pi / 180.0;
 
 // Sony's own Linux driver, drivers/hid/hid-playstation.c ("Copyright (c) 2020-2022 Sony
 // Interactive Entertainment"), documents these reports:
@@ -22,7 +21,7 @@ constexpr double kDegToRad = std::numbers::pi / 180.0;
 constexpr const char* kSonySource =
     "Linux drivers/hid/hid-playstation.c (Sony Interactive Entertainment)";
 constexpr double kPsGyroScale = 2048.0 / 32767.0 * kDegToRad;
-constexpr double kPsAccScale = 4.0 / 32767.0 * kG;
+constexpr double kPsAccScale = 4.0 / 32767.0 * kStandardGravity;
 
 constexpr VendorProfile dualsense(std::uint16_t pid, const char* name) {
     return {.vid = 0x054c,
@@ -115,7 +114,7 @@ VendorCalibrationData parse_calibration(const VendorProfile& p,
         const int range_2g = plus - le16(report, 25 + 4 * a);
         if (range_2g == 0) continue;
         c.acc[a] = {static_cast<double>(plus - range_2g / 2),
-                    2.0 / static_cast<double>(range_2g) * kG};
+                    2.0 / static_cast<double>(range_2g) * kStandardGravity};
         any = true;
     }
     c.from_device = any;

@@ -10,6 +10,8 @@
 #include <cstdio>
 #include <cstdlib>
 
+#include "devices/mono_clock.hpp"
+
 namespace imud {
 namespace {
 
@@ -18,8 +20,6 @@ std::int64_t clock_ns(clockid_t id) {
     clock_gettime(id, &ts);
     return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
 }
-
-std::int64_t mono_ns() { return clock_ns(CLOCK_MONOTONIC); }
 
 std::string seconds_text(double s) {
     char buf[32];

@@ -4,6 +4,7 @@
 #include "devices/serial/mip.hpp"
 
 #include "devices/serial/checksums.hpp"
+#include "devices/units.hpp"
 
 #include <bit>
 #include <cmath>
@@ -15,8 +16,6 @@ constexpr std::uint8_t kSync1 = 0x75, kSync2 = 0x65;
 constexpr std::uint8_t kImuDataSet = 0x80;
 constexpr std::uint8_t kScaledAccel = 0x04, kScaledGyro = 0x05, kScaledMag = 0x06,
                        kGpsTimestamp = 0x12;
-constexpr double kStandardGravity = 9.80665;
-constexpr double kGaussToMicroTesla = 100.0;
 constexpr double kSecondsPerWeek = 604800.0;
 
 std::uint32_t be32(const std::uint8_t* p) {

@@ -2,6 +2,7 @@
 #include "devices/serial/vectornav.hpp"
 
 #include "devices/serial/checksums.hpp"
+#include "devices/units.hpp"
 
 #include <cmath>
 #include <optional>
@@ -9,7 +10,6 @@
 namespace imud::serial {
 namespace {
 
-constexpr double kGaussToMicroTesla = 100.0;
 
 std::optional<unsigned> parse_hex(std::string_view s) {
     unsigned v = 0;

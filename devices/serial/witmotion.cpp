@@ -3,6 +3,7 @@
 #include "devices/serial/witmotion.hpp"
 
 #include "devices/serial/checksums.hpp"
+#include "devices/units.hpp"
 
 #include <numbers>
 
@@ -10,7 +11,6 @@ namespace imud::serial {
 namespace {
 
 constexpr std::uint8_t kSync = 0x55;
-constexpr double kStandardGravity = 9.80665;
 constexpr double kAccScale = 16.0 * kStandardGravity / 32768.0;          // m/s² per LSB
 constexpr double kGyroScale = 2000.0 * std::numbers::pi / 180.0 / 32768.0;  // rad/s per LSB
 

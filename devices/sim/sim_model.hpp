@@ -7,6 +7,7 @@
 #pragma once
 
 #include "devices/sample.hpp"
+#include "devices/units.hpp"
 
 #include <array>
 #include <cstdint>
@@ -17,8 +18,6 @@ namespace imud {
 
 struct DeviceUri;
 
-constexpr double kDegToRad = 0.017453292519943295;
-constexpr double kStandardGravity = 9.80665;  ///< [m/s²]
 
 /// Everything the simulation can vary. SI units (rad/s, m/s², µT, °C, s) unless the name says
 /// otherwise; the URI takes degrees (see docs/devices.md) and from_uri() converts.

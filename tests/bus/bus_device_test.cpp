@@ -12,6 +12,7 @@
 #include <chrono>
 #include <thread>
 
+#include "tests/bus/pipe_events.hpp"
 #include "tests/bus/test_chip.hpp"
 #include "tests/devices/test_util.hpp"
 
@@ -21,34 +22,9 @@ namespace {
 using namespace std::chrono_literals;
 using test::CounterChip;
 using test::CounterModel;
+using test::PipeEvents;
 
 constexpr std::int64_t kPeriodNs = 1'000'000;  // the counter chip at divider 0: 1 kHz
-
-/// The data-ready line of the tests: each 8-byte write is one edge carrying its time.
-class PipeEvents final : public gpio::EventSource {
-public:
-    PipeEvents() {
-        if (::pipe2(fds_, O_CLOEXEC | O_NONBLOCK) != 0) throw std::runtime_error("pipe2");
-    }
-    ~PipeEvents() override {
-        ::close(fds_[0]);
-        ::close(fds_[1]);
-    }
-    int write_fd() const { return fds_[1]; }
-    int fd() const override { return fds_[0]; }
-    std::string name() const override { return "pipe"; }
-    std::optional<std::int64_t> wait(std::chrono::nanoseconds timeout) override {
-        pollfd p{fds_[0], POLLIN, 0};
-        const auto ms = static_cast<int>((timeout.count() + 999'999) / 1'000'000);
-        if (::poll(&p, 1, ms) <= 0) return std::nullopt;
-        std::int64_t t = 0;
-        if (::read(fds_[0], &t, sizeof t) != static_cast<ssize_t>(sizeof t)) return std::nullopt;
-        return t;
-    }
-
-private:
-    int fds_[2];
-};
 
 /// A device on the counter chip; the model and the event pipe stay with the test.
 struct Rig {

@@ -11,6 +11,7 @@
 #include <mutex>
 
 #include "devices/bus/bus_device.hpp"
+#include "tests/bus/pipe_events.hpp"
 #include "tests/chip_models/invensense_mpu_model.hpp"
 #include "tests/devices/test_util.hpp"
 
@@ -40,31 +41,6 @@ private:
     std::mutex& mu_;
 };
 
-class PipeEvents final : public gpio::EventSource {
-public:
-    explicit PipeEvents(int* write_fd) {
-        if (::pipe2(fds_, O_CLOEXEC | O_NONBLOCK) != 0) throw std::runtime_error("pipe2");
-        *write_fd = fds_[1];
-    }
-    ~PipeEvents() override {
-        ::close(fds_[0]);
-        ::close(fds_[1]);
-    }
-    int fd() const override { return fds_[0]; }
-    std::string name() const override { return "pipe"; }
-    std::optional<std::int64_t> wait(std::chrono::nanoseconds timeout) override {
-        pollfd p{fds_[0], POLLIN, 0};
-        if (::poll(&p, 1, static_cast<int>((timeout.count() + 999'999) / 1'000'000)) <= 0)
-            return std::nullopt;
-        std::int64_t t = 0;
-        if (::read(fds_[0], &t, sizeof t) != static_cast<ssize_t>(sizeof t)) return std::nullopt;
-        return t;
-    }
-
-private:
-    int fds_[2];
-};
-
 TEST(Mpu9250Loop, DrdyEdgesStampFifoSamplesWithTrajectoryValues) {
     models::Mpu9250Model m;
     m.mpu.reset_busy_reads = 2;
@@ -84,7 +60,9 @@ TEST(Mpu9250Loop, DrdyEdgesStampFifoSamplesWithTrajectoryValues) {
         return entry.make(std::move(a));
     };
     BusDevice::EventFactory make_events = [&]() -> std::unique_ptr<gpio::EventSource> {
-        return std::make_unique<PipeEvents>(&edge_fd);
+        auto events = std::make_unique<test::PipeEvents>();
+        edge_fd = events->write_fd();
+        return events;
     };
     DeviceInfo info;
     info.uri = "i2c:/dev/i2c-1?chip=mpu9250&drdy=pipe";

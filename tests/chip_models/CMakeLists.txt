@@ -5,6 +5,8 @@ if(CHIP_MODEL_SOURCES)
   add_library(imud_chip_models STATIC ${CHIP_MODEL_SOURCES})
   target_include_directories(imud_chip_models PUBLIC ${CMAKE_SOURCE_DIR})
   target_link_libraries(imud_chip_models PUBLIC imud_devices)
+  # Each model names its chip's registers in file-local constants: no unity batches here.
+  set_target_properties(imud_chip_models PROPERTIES UNITY_BUILD OFF)
 else()
   add_library(imud_chip_models INTERFACE)
   target_include_directories(imud_chip_models INTERFACE ${CMAKE_SOURCE_DIR})

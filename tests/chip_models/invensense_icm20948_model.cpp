@@ -1,5 +1,7 @@
 #include "tests/chip_models/invensense_icm20948_model.hpp"
+#include "devices/units.hpp"
 
+#include <numbers>
 #include <algorithm>
 
 namespace imud::models {
@@ -18,8 +20,6 @@ constexpr std::uint8_t kSlv0Addr = 0x03, kSlv0Reg = 0x04, kSlv0Ctrl = 0x05, kSlv
                        kSlv4Di = 0x17;
 constexpr double kAccelLsb[] = {16384, 8192, 4096, 2048};
 constexpr double kGyroLsb[] = {131, 65.5, 32.8, 16.4};
-constexpr double kG = 9.80665;
-constexpr double kPi = 3.14159265358979323846;
 constexpr std::size_t kFifoSize = 512;
 }  // namespace
 
@@ -186,8 +186,8 @@ void Icm20948Model::sample(const Vec3d& gyr, const Vec3d& acc, double temp_c) {
     const double alsb = kAccelLsb[(regs_[2][kAccelConfig] >> 1) & 3];
     const double glsb = kGyroLsb[(regs_[2][kGyroConfig1] >> 1) & 3];
     for (std::size_t i = 0; i < 3; ++i) {
-        put_be16(&b0[kAccel + 2 * i], quantize(acc[i] / kG, alsb));
-        put_be16(&b0[kAccel + 6 + 2 * i], quantize(gyr[i] * 180.0 / kPi, glsb));
+        put_be16(&b0[kAccel + 2 * i], quantize(acc[i] / kStandardGravity, alsb));
+        put_be16(&b0[kAccel + 6 + 2 * i], quantize(gyr[i] * 180.0 / std::numbers::pi, glsb));
     }
     // TEMP_OUT, with RoomTemp_Offset taken as 21 LSB: T = (TEMP_OUT - 21)/333.87 + 21.
     put_be16(&b0[kAccel + 12], quantize((temp_c - 21.0) + 21.0 / 333.87, 333.87));

@@ -1,5 +1,7 @@
 #include "tests/chip_models/invensense_mpu_model.hpp"
+#include "devices/units.hpp"
 
+#include <numbers>
 #include <algorithm>
 #include <cmath>
 
@@ -16,8 +18,6 @@ constexpr std::uint8_t kUserCtrl = 0x6a, kPwrMgmt1 = 0x6b, kFifoCountH = 0x72, k
 // Sensitivities from the product specs (table 1): LSB/g, LSB/(°/s).
 constexpr double kAccelLsb[] = {16384, 8192, 4096, 2048};
 constexpr double kGyroLsb[] = {131, 65.5, 32.8, 16.4};
-constexpr double kG = 9.80665;
-constexpr double kPi = 3.14159265358979323846;
 }  // namespace
 
 class InvMpuModel::BypassPort final : public RegisterModel {
@@ -224,8 +224,8 @@ void InvMpuModel::sample(const Vec3d& gyr, const Vec3d& acc, double temp_c) {
     const double alsb = kAccelLsb[(regs_[kAccelConfig] >> 3) & 3];
     const double glsb = kGyroLsb[(regs_[kGyroConfig] >> 3) & 3];
     for (std::size_t i = 0; i < 3; ++i) {
-        put_be16(d + 2 * i, quantize(acc[i] / kG, alsb));
-        put_be16(d + 8 + 2 * i, quantize(gyr[i] * 180.0 / kPi, glsb));
+        put_be16(d + 2 * i, quantize(acc[i] / kStandardGravity, alsb));
+        put_be16(d + 8 + 2 * i, quantize(gyr[i] * 180.0 / std::numbers::pi, glsb));
     }
     const std::int16_t t = chip_ == InvMpuModelChip::mpu6050 ? quantize(temp_c - 36.53, 340.0)
                                                              : quantize(temp_c - 21.0, 333.87);

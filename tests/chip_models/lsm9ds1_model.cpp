@@ -2,6 +2,7 @@
 #include "tests/chip_models/lsm9ds1_model.hpp"
 
 #include "devices/chips/st/lsm9ds1_regs.hpp"
+#include "devices/units.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -13,7 +14,6 @@ namespace r = chips::lsm9ds1;
 
 namespace {
 
-constexpr double kG = 9.80665;
 constexpr double kEps = 1e-9;  // s: a period that ends exactly at dt still counts
 
 std::int16_t quantise(double value, double lsb) {
@@ -35,7 +35,7 @@ constexpr std::array<double, 7> kOdrXlHz = {0, 10, 50, 119, 238, 476, 952};
 double lsm9ds1_accel_lsb(std::uint8_t ctrl6) {
     // FS_XL: 00 ±2 g, 01 ±16 g, 10 ±4 g, 11 ±8 g; Table 3 sensitivities in mg/LSB.
     static constexpr double mg[4] = {0.061, 0.732, 0.122, 0.244};
-    return mg[(ctrl6 >> 3) & 3] * 1e-3 * kG;
+    return mg[(ctrl6 >> 3) & 3] * 1e-3 * kStandardGravity;
 }
 
 double lsm9ds1_gyro_lsb(std::uint8_t ctrl1) {

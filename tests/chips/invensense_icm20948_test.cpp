@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "devices/chips/invensense/icm20948.hpp"
+#include "devices/units.hpp"
 #include "tests/chip_models/invensense_icm20948_model.hpp"
 #include "tests/chips/invensense_test_util.hpp"
 
@@ -16,7 +17,6 @@ using testing_inv::FakeClock;
 using testing_inv::model_args;
 using testing_inv::writes_to;
 
-constexpr double kG = 9.80665;
 constexpr double kD2R = 3.14159265358979323846 / 180.0;
 const Vec3d kGyr{0.3, -0.6, 1.2};
 const Vec3d kAcc{-1.5, 3.0, 9.0};
@@ -45,7 +45,7 @@ struct Rig {
 void expect_imu(const Sample& s, double alsb = 8192, double glsb = 32.8) {
     ASSERT_TRUE(s.has(kHasAcc) && s.has(kHasGyr) && s.has(kHasTemp));
     for (std::size_t i = 0; i < 3; ++i) {
-        EXPECT_NEAR(s.acc[i], kAcc[i], kG / alsb);
+        EXPECT_NEAR(s.acc[i], kAcc[i], kStandardGravity / alsb);
         EXPECT_NEAR(s.gyr[i], kGyr[i], kD2R / glsb);
     }
 }

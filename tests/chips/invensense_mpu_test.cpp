@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "devices/chips/invensense/inv_mpu_core.hpp"
+#include "devices/units.hpp"
 #include "tests/chip_models/invensense_mpu_model.hpp"
 #include "tests/chips/invensense_test_util.hpp"
 
@@ -20,7 +21,6 @@ using testing_inv::FakeClock;
 using testing_inv::model_args;
 using testing_inv::writes_to;
 
-constexpr double kG = 9.80665;
 constexpr double kD2R = 3.14159265358979323846 / 180.0;
 
 struct Rig {
@@ -188,7 +188,7 @@ void expect_sample_near(const Sample& s, const Vec3d& gyr, const Vec3d& acc, dou
                         double glsb) {
     ASSERT_TRUE(s.has(kHasAcc) && s.has(kHasGyr) && s.has(kHasTemp));
     for (std::size_t i = 0; i < 3; ++i) {
-        EXPECT_NEAR(s.acc[i], acc[i], kG / alsb) << "acc " << i;
+        EXPECT_NEAR(s.acc[i], acc[i], kStandardGravity / alsb) << "acc " << i;
         EXPECT_NEAR(s.gyr[i], gyr[i], kD2R / glsb) << "gyr " << i;
     }
 }
@@ -218,11 +218,11 @@ TEST(InvMpuScaling, TrajectoryInSiOutWithinOneLsbAtEveryRange) {
 TEST(InvMpuScaling, SaturatesAtFullScale) {
     Rig r(InvMpuModelChip::mpu6500, InvMpuVariant::mpu6500, {{"accel_range", "2"}});
     r.core->probe();
-    r.model.advance(0.01, {}, {0, 0, 5 * kG}, {}, 25.0);
+    r.model.advance(0.01, {}, {0, 0, 5 * kStandardGravity}, {}, 25.0);
     std::vector<Sample> out;
     r.core->read(out);
     ASSERT_EQ(out.size(), 1u);
-    EXPECT_NEAR(out[0].acc[2], 32767.0 / 16384.0 * kG, 1e-9);
+    EXPECT_NEAR(out[0].acc[2], 32767.0 / 16384.0 * kStandardGravity, 1e-9);
 }
 
 TEST(InvMpuTemperature, PerVariantFormula) {

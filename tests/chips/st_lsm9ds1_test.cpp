@@ -2,6 +2,7 @@
 // byte on the wire, burst flag included), trajectory → SI within one LSB, FIFO count and
 // overflow, the data-register path, SPI quirks, errors.
 #include "devices/chips/chip_driver.hpp"
+#include "devices/units.hpp"
 #include "tests/chip_models/lsm9ds1_model.hpp"
 
 #include <gtest/gtest.h>
@@ -18,7 +19,6 @@ namespace {
 using models::ModelBus;
 using models::Transfer;
 
-constexpr double kG = 9.80665;
 using Opts = std::map<std::string, std::string>;
 
 /// The chip, its two buses and the driver, as the bus glue would wire them.
@@ -256,7 +256,7 @@ TEST(StLsm9ds1, TrajectoryToSiWithinOneLsb) {
     Rig rig;
     rig.probe_and_clear();
     const Vec3d gyr = {0.5, -1.0, 2.0};
-    const Vec3d acc = {1.0, -2.0, kG};
+    const Vec3d acc = {1.0, -2.0, kStandardGravity};
     const Vec3d mag = {20.0, -5.0, 40.0};
     rig.chip.advance(0.1, gyr, acc, mag, 31.5);
     const std::size_t level = rig.chip.ag.fifo_level();
@@ -267,7 +267,7 @@ TEST(StLsm9ds1, TrajectoryToSiWithinOneLsb) {
     EXPECT_FALSE(res.fifo_overflow);
     ASSERT_EQ(out.size(), level);
     const double gl = 17.50e-3 * std::numbers::pi / 180;  // 500 dps
-    const double al = 0.122e-3 * kG;                      // ±4 g
+    const double al = 0.122e-3 * kStandardGravity;                      // ±4 g
     const double ml = 0.014;                              // ±4 gauss: 0.14 mgauss = 0.014 µT
     for (const auto& s : out) {
         EXPECT_TRUE(s.has(kHasGyr) && s.has(kHasAcc));
@@ -302,7 +302,7 @@ TEST(StLsm9ds1, TrajectoryToSiWithinOneLsb) {
 TEST(StLsm9ds1, MagnetometerXIsReversedOnTheChip) {
     Rig rig;
     rig.probe_and_clear();
-    rig.chip.advance(0.05, {}, {0, 0, kG}, {30.0, 0, 0}, 25);
+    rig.chip.advance(0.05, {}, {0, 0, kStandardGravity}, {30.0, 0, 0}, 25);
     const std::int16_t raw_x = static_cast<std::int16_t>(
         static_cast<std::uint16_t>(rig.chip.mag.peek(0x28) | (rig.chip.mag.peek(0x29) << 8)));
     EXPECT_LT(raw_x, 0);  // the chip's own X points the other way (Figure 1)
@@ -317,7 +317,7 @@ TEST(StLsm9ds1, FifoOldestFirst) {
     Rig rig;
     rig.probe_and_clear();
     const double dt = 1.0 / 119;
-    for (int i = 1; i <= 5; ++i) rig.chip.advance(dt, {0.01 * i, 0, 0}, {0, 0, kG}, {}, 25);
+    for (int i = 1; i <= 5; ++i) rig.chip.advance(dt, {0.01 * i, 0, 0}, {0, 0, kStandardGravity}, {}, 25);
     std::vector<Sample> out;
     EXPECT_EQ(rig.drv->read(out).samples, 5u);
     ASSERT_EQ(out.size(), 5u);
@@ -327,7 +327,7 @@ TEST(StLsm9ds1, FifoOldestFirst) {
 TEST(StLsm9ds1, FifoOverflowIsReportedAndCounted) {
     Rig rig;
     rig.probe_and_clear();
-    rig.chip.advance(0.5, {}, {0, 0, kG}, {}, 25);  // ~59 sets into 32 levels
+    rig.chip.advance(0.5, {}, {0, 0, kStandardGravity}, {}, 25);  // ~59 sets into 32 levels
     EXPECT_GT(rig.chip.ag.sets_produced, 32u);
     std::vector<Sample> out;
     auto res = rig.drv->read(out);
@@ -337,7 +337,7 @@ TEST(StLsm9ds1, FifoOverflowIsReportedAndCounted) {
     res = rig.drv->read(out);
     EXPECT_EQ(res.samples, 0u);
     EXPECT_FALSE(res.fifo_overflow);
-    rig.chip.advance(10.0 / 119, {}, {0, 0, kG}, {}, 25);
+    rig.chip.advance(10.0 / 119, {}, {0, 0, kStandardGravity}, {}, 25);
     res = rig.drv->read(out);
     EXPECT_EQ(res.samples, 10u);
     EXPECT_FALSE(res.fifo_overflow);
@@ -347,15 +347,15 @@ TEST(StLsm9ds1, FifoOverflowIsReportedAndCounted) {
 TEST(StLsm9ds1, ControlChangeEmptiesTheFifo) {
     Rig rig;
     rig.probe_and_clear();
-    rig.chip.advance(0.05, {}, {0, 0, kG}, {}, 25);
+    rig.chip.advance(0.05, {}, {0, 0, kStandardGravity}, {}, 25);
     ASSERT_GT(rig.chip.ag.fifo_level(), 0u);
     rig.drv->set_control("accel_range", std::string("16"));
     EXPECT_EQ(rig.chip.ag.fifo_level(), 0u);  // no old-scale level is read with the new scale
-    rig.chip.advance(0.05, {}, {0, 0, 3 * kG}, {}, 25);
+    rig.chip.advance(0.05, {}, {0, 0, 3 * kStandardGravity}, {}, 25);
     std::vector<Sample> out;
     rig.drv->read(out);
     ASSERT_FALSE(out.empty());
-    for (const auto& s : out) EXPECT_NEAR(s.acc[2], 3 * kG, 0.732e-3 * kG);
+    for (const auto& s : out) EXPECT_NEAR(s.acc[2], 3 * kStandardGravity, 0.732e-3 * kStandardGravity);
 }
 
 TEST(StLsm9ds1, DataRegistersWithoutFifo) {
@@ -365,7 +365,7 @@ TEST(StLsm9ds1, DataRegistersWithoutFifo) {
     EXPECT_EQ(rig.chip.ag.peek(0x2e), 0x00);  // bypass
     std::vector<Sample> out;
     EXPECT_EQ(rig.drv->read(out).samples, 0u);  // nothing measured yet
-    rig.chip.advance(0.02, {0.1, 0.2, 0.3}, {0, 0, kG}, {1, 2, 3}, 40);
+    rig.chip.advance(0.02, {0.1, 0.2, 0.3}, {0, 0, kStandardGravity}, {1, 2, 3}, 40);
     EXPECT_EQ(rig.drv->read(out).samples, 1u);
     ASSERT_EQ(out.size(), 1u);
     EXPECT_NEAR(out[0].gyr[1], 0.2, 3.1e-4);
@@ -379,7 +379,7 @@ TEST(StLsm9ds1, MagnetometerAtItsOwnRate) {
     rig.drv->set_control("odr", std::string("952"));
     std::vector<Sample> out;
     for (int i = 0; i < 476; ++i) {  // half a second, read after every set
-        rig.chip.advance(1.0 / 952, {}, {0, 0, kG}, {10, 20, 30}, 25);
+        rig.chip.advance(1.0 / 952, {}, {0, 0, kStandardGravity}, {10, 20, 30}, 25);
         rig.drv->read(out);
     }
     EXPECT_EQ(out.size(), 476u);
@@ -406,7 +406,7 @@ TEST(StLsm9ds1, SpiQuirksAndI2cDisable) {
     EXPECT_EQ(rig.chip.ag.peek(0x23), 0x06);   // I2C_DISABLE | FIFO_EN
     EXPECT_EQ(rig.chip.mag.peek(0x22), 0x80);  // I2C_DISABLE, continuous
     rig.mag_bus->transfers.clear();
-    rig.chip.advance(0.05, {}, {0, 0, kG}, {5, 5, 5}, 25);
+    rig.chip.advance(0.05, {}, {0, 0, kStandardGravity}, {5, 5, 5}, 25);
     std::vector<Sample> out;
     rig.drv->read(out);
     ASSERT_EQ(rig.mag_bus->transfers.size(), 2u);
@@ -418,7 +418,7 @@ TEST(StLsm9ds1, AccelGyroBusFailurePropagates) {
     Rig rig;
     rig.drv->probe();
     rig.ag_bus->fail = true;
-    rig.chip.advance(0.05, {}, {0, 0, kG}, {}, 25);
+    rig.chip.advance(0.05, {}, {0, 0, kStandardGravity}, {}, 25);
     std::vector<Sample> out;
     EXPECT_THROW(rig.drv->read(out), bus::BusError);
 }
@@ -427,14 +427,14 @@ TEST(StLsm9ds1, MagnetometerBusFailureIsCountedNotFatal) {
     Rig rig;
     rig.drv->probe();
     rig.mag_bus->fail = true;
-    rig.chip.advance(0.05, {}, {0, 0, kG}, {7, 7, 7}, 25);
+    rig.chip.advance(0.05, {}, {0, 0, kStandardGravity}, {7, 7, 7}, 25);
     std::vector<Sample> out;
     const auto res = rig.drv->read(out);
     EXPECT_GT(res.samples, 0u);
     EXPECT_FALSE(out.back().has(kHasMag));
     EXPECT_EQ(rig.drv->stats().at("mag_errors"), 1u);
     rig.mag_bus->fail = false;
-    rig.chip.advance(0.05, {}, {0, 0, kG}, {7, 7, 7}, 25);
+    rig.chip.advance(0.05, {}, {0, 0, kStandardGravity}, {7, 7, 7}, 25);
     rig.drv->read(out);
     EXPECT_TRUE(out.back().has(kHasMag));
 }

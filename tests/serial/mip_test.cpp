@@ -2,6 +2,7 @@
 // "75 65 01 02 02 01 E0 C6"); the IMU data packets are built from the field descriptions
 // (set 0x80, fields 0x04/0x05/0x06/0x12, big-endian), since no decoded data example was found.
 #include "devices/serial/mip.hpp"
+#include "devices/units.hpp"
 
 #include "tests/serial/frames.hpp"
 
@@ -19,7 +20,6 @@ using test::mip_gps_time;
 using test::mip_packet;
 using test::mip_vec3;
 
-constexpr double kG = 9.80665;
 
 Bytes imu_packet(float a, float g, float m) {
     return mip_packet(0x80, {mip_vec3(0x04, a, -a, 1.0f), mip_vec3(0x05, g, 0.0f, -g),
@@ -41,9 +41,9 @@ TEST(Mip, DecodesScaledImuFieldsAndGpsTime) {
     ASSERT_EQ(out.size(), 1u);
     const Sample& s = out[0].sample;
     EXPECT_EQ(s.valid, kHasAcc | kHasGyr | kHasMag);
-    EXPECT_DOUBLE_EQ(s.acc[0], 0.5 * kG);
-    EXPECT_DOUBLE_EQ(s.acc[1], -0.5 * kG);
-    EXPECT_DOUBLE_EQ(s.acc[2], kG);
+    EXPECT_DOUBLE_EQ(s.acc[0], 0.5 * kStandardGravity);
+    EXPECT_DOUBLE_EQ(s.acc[1], -0.5 * kStandardGravity);
+    EXPECT_DOUBLE_EQ(s.acc[2], kStandardGravity);
     EXPECT_DOUBLE_EQ(s.gyr[0], 0.125);
     EXPECT_DOUBLE_EQ(s.gyr[2], -0.125);
     EXPECT_DOUBLE_EQ(s.mag[0], 50.0);  // 0.5 Gauss

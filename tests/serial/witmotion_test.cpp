@@ -2,6 +2,7 @@
 // the frames are built from the protocol description (0x55 TYPE d0..d7 SUM, int16 LE):
 // accel = raw/32768·16 g, gyro = raw/32768·2000 °/s, temperature = raw/100 °C.
 #include "devices/serial/witmotion.hpp"
+#include "devices/units.hpp"
 
 #include "tests/serial/frames.hpp"
 
@@ -17,7 +18,6 @@ using test::Bytes;
 using test::cat;
 using test::wit_frame;
 
-constexpr double kG = 9.80665;
 constexpr double kDeg = std::numbers::pi / 180.0;
 
 // One output cycle: accel (ax, ay, az raw; temperature raw), gyro, angle, mag.
@@ -33,9 +33,9 @@ TEST(WitMotion, OneSamplePerCycleEmittedAtTheNextAccelFrame) {
     ASSERT_EQ(out.size(), 1u);  // the second cycle waits for the next 0x51
     const Sample& s = out[0].sample;
     EXPECT_EQ(s.valid, kHasAcc | kHasGyr | kHasMag | kHasTemp);
-    EXPECT_DOUBLE_EQ(s.acc[0], 0.5 * kG);  // 1024/32768·16 g
-    EXPECT_DOUBLE_EQ(s.acc[1], -0.5 * kG);
-    EXPECT_DOUBLE_EQ(s.acc[2], 1.0 * kG);
+    EXPECT_DOUBLE_EQ(s.acc[0], 0.5 * kStandardGravity);  // 1024/32768·16 g
+    EXPECT_DOUBLE_EQ(s.acc[1], -0.5 * kStandardGravity);
+    EXPECT_DOUBLE_EQ(s.acc[2], 1.0 * kStandardGravity);
     EXPECT_DOUBLE_EQ(s.gyr[0], 1000 * kDeg);  // 16384/32768·2000 °/s
     EXPECT_DOUBLE_EQ(s.gyr[1], -1000 * kDeg);
     EXPECT_DOUBLE_EQ(s.gyr[2], 0.0);
@@ -46,7 +46,7 @@ TEST(WitMotion, OneSamplePerCycleEmittedAtTheNextAccelFrame) {
 
     out = test::feed_all(d, wit_frame(0x51, 0, 0, 0, 0));
     ASSERT_EQ(out.size(), 1u);
-    EXPECT_DOUBLE_EQ(out[0].sample.acc[0], -16 * kG);
+    EXPECT_DOUBLE_EQ(out[0].sample.acc[0], -16 * kStandardGravity);
     EXPECT_DOUBLE_EQ(out[0].sample.gyr[0], 32767.0 / 32768.0 * 2000 * kDeg);
     EXPECT_EQ(d.stats().samples, 2u);
     EXPECT_EQ(d.stats().frames_ok, 7u);       // 3 × 0x51, 2 × 0x52, 2 × 0x54
@@ -79,9 +79,9 @@ TEST(WitMotion, ACycleWithALostFrameIsDropped) {
                 wit_frame(0x52, 6, 6, 6, 0),  // 0x51 lost: emits (4, 5), then dropped
                 wit_frame(0x51, 8, 8, 8, 0)}));
     ASSERT_EQ(out.size(), 2u);
-    EXPECT_DOUBLE_EQ(out[0].sample.acc[0], 1.0 * 16 * kG / 32768);
+    EXPECT_DOUBLE_EQ(out[0].sample.acc[0], 1.0 * 16 * kStandardGravity / 32768);
     EXPECT_DOUBLE_EQ(out[0].sample.gyr[0], 2.0 * 2000 * kDeg / 32768);
-    EXPECT_DOUBLE_EQ(out[1].sample.acc[0], 4.0 * 16 * kG / 32768);
+    EXPECT_DOUBLE_EQ(out[1].sample.acc[0], 4.0 * 16 * kStandardGravity / 32768);
     EXPECT_DOUBLE_EQ(out[1].sample.gyr[0], 5.0 * 2000 * kDeg / 32768);
 }
 
@@ -93,7 +93,7 @@ TEST(WitMotion, GarbageAndFalseSyncBytesAreSkipped) {
     WitMotionDecoder d(0.1);
     const auto out = test::feed_all(d, in);
     ASSERT_EQ(out.size(), 2u);
-    EXPECT_DOUBLE_EQ(out[1].sample.acc[0], 11.0 * 16 * kG / 32768);
+    EXPECT_DOUBLE_EQ(out[1].sample.acc[0], 11.0 * 16 * kStandardGravity / 32768);
     // The false start is a bad checksum; its 4 bytes end up as garbage.
     EXPECT_EQ(d.stats().frames_bad_checksum, 1u);
     EXPECT_EQ(d.stats().garbage_bytes, junk1.size() + junk2.size());
@@ -107,7 +107,7 @@ TEST(WitMotion, BadChecksumDropsTheFrame) {
         d, cat({wit_frame(0x51, 1, 1, 1, 0), bad, wit_frame(0x51, 2, 2, 2, 0),
                 wit_frame(0x52, 3, 3, 3, 0), wit_frame(0x51, 0, 0, 0, 0)}));
     ASSERT_EQ(out.size(), 1u);  // the first cycle lost its gyro frame
-    EXPECT_DOUBLE_EQ(out[0].sample.acc[0], 2.0 * 16 * kG / 32768);
+    EXPECT_DOUBLE_EQ(out[0].sample.acc[0], 2.0 * 16 * kStandardGravity / 32768);
     EXPECT_EQ(d.stats().frames_bad_checksum, 1u);
     EXPECT_EQ(d.stats().garbage_bytes, bad.size());
 }

@@ -9,6 +9,7 @@
 // (`imuctl cut --keep-last-rest 2`, registered here because it only exists for this); OUT must
 // then begin inside TRUTH's first rest and run to its end. b_ref still uses the full first rest.
 #include "estimator/metrics.hpp"
+#include "estimator/params.hpp"
 #include "tools/imuctl/commands.hpp"
 #include "tools/imuctl/offline_cut.hpp"
 #include "tools/imuctl/offline_io.hpp"
@@ -24,7 +25,7 @@ namespace imuctl {
 
 namespace {
 
-constexpr double kRadToDeg = 180.0 / std::numbers::pi;
+using imud::est::kRadToDeg;
 
 struct EvaluateOptions {
     std::string truth, out;

@@ -15,6 +15,7 @@
 //          static: mean raw gyro over the first rest (a calibration at power-on).
 #include "devices/sim/sim_model.hpp"
 #include "estimator/estimator.hpp"
+#include "estimator/params.hpp"
 #include "tools/imuctl/commands.hpp"
 #include "tools/imuctl/offline_io.hpp"
 #include "tools/imuctl/offline_run.hpp"
@@ -42,7 +43,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr double kRadToDeg = 180.0 / std::numbers::pi;
+using imud::est::kRadToDeg;
 constexpr std::size_t kPlotPoints = 3000;  // per series: PNGs stay ~100 KB, shapes stay visible
 
 struct Interval {

@@ -4,6 +4,7 @@
 // repeated stamps), but a wrong value there is a silent error, so unless the user sets
 // --param rate_hz=... it is taken from the file: 1 / median interval of its first 4096 time
 // stamps (the median ignores gaps and repeated stamps).
+#include "estimator/params.hpp"
 #include "tools/imuctl/commands.hpp"
 #include "tools/imuctl/offline_io.hpp"
 #include "tools/imuctl/offline_run.hpp"
@@ -16,7 +17,7 @@ namespace imuctl {
 
 namespace {
 
-constexpr double kRadToDeg = 180.0 / std::numbers::pi;
+using imud::est::kRadToDeg;
 constexpr std::size_t kFlushBytes = 1u << 20;
 constexpr std::size_t kRateWindow = 4096;  // samples whose median interval gives rate_hz
 

@@ -1,4 +1,5 @@
 #include "devices/chips/invensense/ak8963.hpp"
+#include "devices/format_number.hpp"
 
 namespace imud::chips::inv {
 namespace {
@@ -17,8 +18,8 @@ Ak8963::Ak8963(std::unique_ptr<bus::RegisterBus> bus, InvTiming timing)
 void Ak8963::probe() {
     const std::uint8_t wia = bus_->read_u8(kRegWia);
     if (wia != kWhoAmI)
-        throw DeviceError(bus_->name() + ": found WIA " + hex8(wia) + ", expected " +
-                          hex8(kWhoAmI) + " (ak8963)");
+        throw DeviceError(bus_->name() + ": found WIA " + format_hex_byte(wia) + ", expected " +
+                          format_hex_byte(kWhoAmI) + " (ak8963)");
     // Soft reset returns every register to its default (power-down mode); SRST clears itself, so
     // it is not polled (a passive register file would never clear it).
     bus_->write_u8(kRegCntl2, kCntl2Srst);

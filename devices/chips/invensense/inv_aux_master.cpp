@@ -1,4 +1,5 @@
 #include "devices/chips/invensense/inv_aux_master.hpp"
+#include "devices/format_number.hpp"
 
 #include <cstdio>
 #include <thread>
@@ -11,19 +12,13 @@ InvTiming default_timing() {
     return t;
 }
 
-std::string hex8(std::uint8_t v) {
-    char buf[8];
-    std::snprintf(buf, sizeof buf, "0x%02x", static_cast<unsigned>(v));
-    return buf;
-}
-
 AuxMasterBus::AuxMasterBus(AuxMasterPort& port, std::uint8_t address, InvTiming timing)
     : port_(port), address_(static_cast<std::uint8_t>(address & 0x7f)), timing_(std::move(timing)) {
     if (!timing_.sleep) timing_.sleep = default_timing().sleep;
 }
 
 std::string AuxMasterBus::name() const {
-    return port_.port_name() + " aux " + hex8(address_) + " (I2C master)";
+    return port_.port_name() + " aux " + format_hex_byte(address_) + " (I2C master)";
 }
 
 void AuxMasterBus::read(std::uint8_t reg, std::span<std::uint8_t> out) {
@@ -46,11 +41,11 @@ std::uint8_t AuxMasterBus::transact(bool read, std::uint8_t reg, std::uint8_t da
     for (int i = 0; i <= timing_.aux_polls; ++i) {
         const std::uint8_t st = port_.mst_status();
         if (st & kMstStatusSlv4Nack)
-            throw bus::BusError(name() + ": NACK at register " + hex8(reg));
+            throw bus::BusError(name() + ": NACK at register " + format_hex_byte(reg));
         if (st & kMstStatusSlv4Done) return read ? port_.slv4_data_in() : 0;
         timing_.sleep(timing_.aux_poll);
     }
-    throw bus::BusError(name() + ": no SLV4_DONE for register " + hex8(reg) + " (I2C master off?)");
+    throw bus::BusError(name() + ": no SLV4_DONE for register " + format_hex_byte(reg) + " (I2C master off?)");
 }
 
 }  // namespace imud::chips::inv

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "devices/device.hpp"
+#include "devices/units.hpp"
 
 namespace imud::chips::inv {
 
@@ -25,8 +26,6 @@ std::size_t find_name(const Table& t, const std::string& name, const std::string
     throw DeviceError(what + ": '" + name + "' is not one of " + known);
 }
 
-constexpr double kStandardGravity = 9.80665;  ///< [m/s² per g]
-constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
 
 /// Signed 16-bit from two bytes, high byte first (all InvenSense data registers).
 inline std::int16_t be16(const std::uint8_t* p) {
@@ -67,8 +66,6 @@ struct InvTiming {
 /// Real-time waits (std::this_thread::sleep_for).
 InvTiming default_timing();
 
-/// "0x3b": register and ID values in messages.
-std::string hex8(std::uint8_t v);
 
 /// Index of `name` in `menu` (a FullScale table or a bandwidth list); -1 when absent.
 template <class Table, class NameOf>

@@ -2,6 +2,7 @@
 
 #include "devices/chips/invensense/inv_common.hpp"
 #include "devices/chips/invensense/inv_mpu_core.hpp"
+#include "devices/format_number.hpp"
 
 namespace imud::chips::inv {
 namespace {
@@ -46,7 +47,7 @@ const InvMpuHw* inv_mpu_hw_by_who_am_i(std::uint8_t who) {
 std::string inv_mpu_known_ids() {
     std::string s;
     for (const auto& hw : kHw)
-        s += (s.empty() ? "" : ", ") + hex8(hw.who_am_i) + " (" + hw.name + ")";
+        s += (s.empty() ? "" : ", ") + format_hex_byte(hw.who_am_i) + " (" + hw.name + ")";
     return s;
 }
 

@@ -1,5 +1,6 @@
 // QMC5883L driver: chip id, soft reset, continuous mode, status-gated data reads.
 #include "devices/chips/mag/qmc5883l.hpp"
+#include "devices/format_number.hpp"
 
 #include <array>
 #include <chrono>
@@ -15,12 +16,6 @@ constexpr unsigned kOdr = 1;  // 50 Hz
 constexpr unsigned kRng = 1;  // ±8 G: headroom for a board next to motors and batteries
 constexpr unsigned kOsr = 0;  // 512: lowest noise
 
-std::string hex2(unsigned v) {
-    char buf[8];
-    std::snprintf(buf, sizeof buf, "0x%02x", v & 0xffu);
-    return buf;
-}
-
 class Qmc5883l final : public MagDriver {
 public:
     explicit Qmc5883l(std::unique_ptr<bus::RegisterBus> b) : bus_(std::move(b)) {
@@ -31,7 +26,7 @@ public:
         const std::uint8_t id = bus_->read_u8(q::kChipId);
         if (id != q::kChipIdValue)
             throw DeviceError("qmc5883l on " + bus_->name() + ": chip id register 0x0d reads " +
-                              hex2(id) + " (expected " + hex2(q::kChipIdValue) + ")");
+                              format_hex_byte(id) + " (expected " + format_hex_byte(q::kChipIdValue) + ")");
         // SOFT_RST restores every register's default (Control Register 2); the bit then reads
         // back 0. The reset takes effect at once on the chips we know, the poll is a bound.
         bus_->write_u8(q::kControl2, q::kSoftRst);

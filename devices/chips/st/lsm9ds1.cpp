@@ -2,6 +2,8 @@
 #include "devices/chips/st/lsm9ds1.hpp"
 
 #include "devices/chips/st/lsm9ds1_regs.hpp"
+#include "devices/format_number.hpp"
+#include "devices/units.hpp"
 
 #include <algorithm>
 #include <array>
@@ -20,16 +22,9 @@ namespace {
 
 namespace r = lsm9ds1;
 
-constexpr double kStandardGravity = 9.80665;  // m/s² per g
 constexpr double kRadPerDeg = std::numbers::pi / 180.0;
 constexpr double kMicroteslaPerMilligauss = 0.1;  // 1 gauss = 100 µT
 constexpr int kResetPolls = 20;  // × 1 ms: the reset bits self-clear (CTRL_REG8, CTRL_REG2_M)
-
-std::string hex2(unsigned v) {
-    char buf[8];
-    std::snprintf(buf, sizeof buf, "0x%02x", v & 0xffu);
-    return buf;
-}
 
 std::int16_t le16(const std::uint8_t* p) {
     return static_cast<std::int16_t>(static_cast<std::uint16_t>(p[0] | (p[1] << 8)));
@@ -70,7 +65,7 @@ std::uint8_t parse_addr(const std::map<std::string, std::string>& opts, const ch
     }
     if (used != s.size() || s.empty() || (v != a && v != b))
         throw DeviceError("lsm9ds1: option " + std::string(key) + "=" + s + ": expected " +
-                          hex2(a) + " or " + hex2(b));
+                          format_hex_byte(a) + " or " + format_hex_byte(b));
     return static_cast<std::uint8_t>(v);
 }
 
@@ -114,9 +109,9 @@ public:
         const std::uint8_t who_m = mag_->read_u8(r::kWhoAmIM);
         if (who_ag != r::kWhoAmIValue || who_m != r::kWhoAmIMValue)
             throw DeviceError("lsm9ds1: not an LSM9DS1: WHO_AM_I on " + ag_->name() + " reads " +
-                              hex2(who_ag) + " (expected " + hex2(r::kWhoAmIValue) +
-                              "), WHO_AM_I_M on " + mag_->name() + " reads " + hex2(who_m) +
-                              " (expected " + hex2(r::kWhoAmIMValue) + ")");
+                              format_hex_byte(who_ag) + " (expected " + format_hex_byte(r::kWhoAmIValue) +
+                              "), WHO_AM_I_M on " + mag_->name() + " reads " + format_hex_byte(who_m) +
+                              " (expected " + format_hex_byte(r::kWhoAmIMValue) + ")");
         // Software resets (CTRL_REG8 SW_RESET keeping IF_ADD_INC, CTRL_REG2_M SOFT_RST): both
         // bits clear themselves when the registers are back at their defaults.
         ag_->write_u8(r::kCtrlReg8, r::kCtrl8SwReset | r::kCtrl8IfAddInc);

@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "devices/serial/checksums.hpp"
+#include "devices/units.hpp"
 #include "tests/kernel/players/truth.hpp"
 
 using namespace imud;
@@ -33,7 +34,6 @@ using namespace imud::kernel_tier;
 
 namespace {
 
-constexpr double kG = 9.80665;
 constexpr double kMicroTeslaPerGauss = 100.0;
 
 // Appends a field of three big-endian floats; writes back into v the value the float holds.
@@ -51,7 +51,7 @@ void vec3_field(std::vector<std::uint8_t>& p, std::uint8_t desc, Vec3d& v, doubl
 
 std::vector<std::uint8_t> mip_packet(TruthSample& s) {
     std::vector<std::uint8_t> p{0x75, 0x65, 0x80, 0};
-    vec3_field(p, 0x04, s.acc, 1.0 / kG);
+    vec3_field(p, 0x04, s.acc, 1.0 / kStandardGravity);
     vec3_field(p, 0x05, s.gyr, 1.0);
     vec3_field(p, 0x06, s.mag, 1.0 / kMicroTeslaPerGauss);
     p[3] = static_cast<std::uint8_t>(p.size() - 4);

@@ -24,6 +24,7 @@
 // period with the same i, so the log holds only what reached the host. A second thread logs the
 // payload of every SET_REPORT the host sends (with no_out_endpoint=1, f_hid hands them to read();
 // it keeps only the latest one, so a burst may show only its last report), one hex line each.
+#include <numbers>
 #include <fcntl.h>
 #include <signal.h>
 #include <unistd.h>
@@ -39,6 +40,7 @@
 #include <thread>
 #include <vector>
 
+#include "devices/units.hpp"
 #include "tests/kernel/players/truth.hpp"
 
 using namespace imud;
@@ -46,8 +48,6 @@ using namespace imud::kernel_tier;
 
 namespace {
 
-constexpr double kG = 9.80665;
-constexpr double kPi = 3.14159265358979323846;
 
 // One sensor of the hub: its report ID, collection usage, change-sensitivity usage, first data
 // usage and unit exponent (as a signed power of ten).
@@ -191,10 +191,10 @@ int play(const std::string& dev, const std::string& truth_path, double period_ms
         // Half an LSB of quantisation is in the sent value itself; what is left is the
         // reader's arithmetic (IIO's nano-rounded scale): a tenth of an LSB.
         const Report mag = make_report(kCompass, s.mag, 0.1);  // µT per mG
-        const Report acc = make_report(kAccel, s.acc, kG);
-        const Report gyr = make_report(kGyro, s.gyr, kPi / 180);
-        s.acc_tol = 0.1 * 1e-3 * kG;
-        s.gyr_tol = 0.1 * 1e-2 * kPi / 180;
+        const Report acc = make_report(kAccel, s.acc, kStandardGravity);
+        const Report gyr = make_report(kGyro, s.gyr, std::numbers::pi / 180);
+        s.acc_tol = 0.1 * 1e-3 * kStandardGravity;
+        s.gyr_tol = 0.1 * 1e-2 * std::numbers::pi / 180;
         s.mag_tol = 0.1 * 1e-2 * 0.1;
         bool ok = true;
         for (const Report* r : {&mag, &acc, &gyr}) {

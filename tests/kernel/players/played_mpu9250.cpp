@@ -2,13 +2,12 @@
 // the MPU die with the AK8963 wired to its aux bus).
 #include <algorithm>
 
+#include "devices/units.hpp"
 #include "tests/chip_models/invensense_mpu_model.hpp"
 #include "tests/kernel/players/played_imu.hpp"
 
 namespace imud::kernel_tier {
 namespace {
-constexpr double kG = 9.80665;
-constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
 // RM-MPU-9250A-00 §4.6/4.7 and PS §3.1/3.2: sensitivity per FS_SEL code.
 constexpr double kGyroLsbPerDps[] = {131.0, 65.5, 32.8, 16.4};
 constexpr double kAccelLsbPerG[] = {16384.0, 8192.0, 4096.0, 2048.0};
@@ -36,7 +35,7 @@ public:
         const auto fs = [&](std::uint8_t reg) { return (chip_.mpu.peek(reg) >> 3) & 3; };
         // Rounding to the nearest LSB leaves half an LSB; a little more for the driver's maths.
         s.gyr_tol = 0.51 * kDegToRad / kGyroLsbPerDps[fs(kGyroConfig)];
-        s.acc_tol = 0.51 * kG / kAccelLsbPerG[fs(kAccelConfig)];
+        s.acc_tol = 0.51 * kStandardGravity / kAccelLsbPerG[fs(kAccelConfig)];
         s.temp_tol = 0.51 / kTempLsbPerC;
         const double ut_per_lsb = (chip_.ak.peek(kAkCntl1) & 0x10) ? 0.15 : 0.6;
         double adj = 0;

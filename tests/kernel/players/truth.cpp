@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "devices/log_csv.hpp"
+#include "devices/units.hpp"
 
 namespace imud::kernel_tier {
 namespace {
@@ -14,7 +15,6 @@ constexpr const char* kColumns[] = {"index",   "pulse_lo_ns", "pulse_hi_ns", "gy
                                     "mag_y",   "mag_z",       "temp_c",      "gyr_tol", "acc_tol",
                                     "mag_tol", "temp_tol"};
 constexpr std::size_t kNumColumns = sizeof kColumns / sizeof kColumns[0];
-constexpr double kG = 9.80665;
 }  // namespace
 
 TruthSample trajectory(std::uint64_t index) {
@@ -24,7 +24,7 @@ TruthSample trajectory(std::uint64_t index) {
     for (std::size_t i = 0; i < 3; ++i) {
         const double phase = 2.1 * static_cast<double>(i);
         s.gyr[i] = 1.5 * std::sin(0.9 * k + phase);       // ≤ 86 °/s
-        s.acc[i] = 0.6 * kG * std::cos(0.7 * k + phase);  // ≤ 0.6 g
+        s.acc[i] = 0.6 * kStandardGravity * std::cos(0.7 * k + phase);  // ≤ 0.6 g
     }
     s.mag = {30.0 * std::cos(0.01 * k), 30.0 * std::sin(0.01 * k), -24.0};  // 0.3 µT per sample
     s.temp_c = 25.0 + 2.0 * std::sin(0.05 * k);
