@@ -21,8 +21,9 @@ kernel_rc=0
 IMUD_BUILD_DIR="$root/build" "$root/tests/kernel/run" || kernel_rc=$?
 
 echo "== build (ASan + UBSan)"
+# -O1: the sanitizers' own advice (usable speed, exact stacks); asserts stay on (Debug).
 "$root/tools/build.sh" "$root/build-asan" -DIMUD_SANITIZE=ON -DIMUD_BUILD_BENCH=OFF \
-  -DIMUD_BUILD_KERNEL_TIER=OFF -DCMAKE_BUILD_TYPE=Debug
+  -DIMUD_BUILD_KERNEL_TIER=OFF -DCMAKE_BUILD_TYPE=Debug "-DCMAKE_CXX_FLAGS_DEBUG=-O1 -g1"
 echo "== tests under ASan + UBSan"
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   ctest --test-dir "$root/build-asan" --output-on-failure -j "$jobs" --timeout 900 -LE no_sanitizer

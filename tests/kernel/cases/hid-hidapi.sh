@@ -15,14 +15,7 @@ for m in hid_sensor_accel_3d hid_sensor_gyro_3d hid_sensor_magn_3d hid_sensor_tr
 done
 for m in dummy_hcd libcomposite usb_f_hid usbhid hid-generic; do kt_load $m; done
 
-kt_gadget hidsens 1209 0001 KT-HID-0001 "imud kernel tier HID Sensors hub"
-f=$KT_GADGET/functions/hid.usb0
-mkdir "$f" || kt_fail "cannot make the HID function (usb_f_hid)"
-kt-hid-gadget desc desc.bin > desc.log || kt_fail "$(cat desc.log)"
-# no_out_endpoint: SET_REPORT comes through ep0 and read() (f_hid STALLs it otherwise).
-echo 16 > "$f/report_length" && echo 1 > "$f/no_out_endpoint" && cat desc.bin > "$f/report_desc" &&
-    echo 0 > "$f/protocol" && echo 0 > "$f/subclass" || kt_fail "cannot configure hid.usb0"
-ln -s "$f" "$KT_GADGET/configs/c.1/" || kt_fail "cannot link hid.usb0 into the configuration"
+kt_hid_sensor_gadget
 kt_gadget_bind
 kt_until 10 kt_usb_node hidraw 1209 0001 > node.txt || kt_fail "no hidraw node for 1209:0001 within 10 s of binding"
 node=$(cat node.txt)

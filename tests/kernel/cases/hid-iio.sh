@@ -12,13 +12,7 @@
 for m in dummy_hcd libcomposite usb_f_hid usbhid hid-sensor-hub hid-sensor-accel-3d \
          hid-sensor-gyro-3d hid-sensor-magn-3d; do kt_load $m; done
 
-kt_gadget hidsens 1209 0001 KT-HID-0001 "imud kernel tier HID Sensors hub"
-f=$KT_GADGET/functions/hid.usb0
-mkdir "$f" || kt_fail "cannot make the HID function (usb_f_hid)"
-kt-hid-gadget desc desc.bin > desc.log || kt_fail "$(cat desc.log)"
-echo 16 > "$f/report_length" && echo 1 > "$f/no_out_endpoint" && cat desc.bin > "$f/report_desc" ||
-    kt_fail "cannot configure hid.usb0"
-ln -s "$f" "$KT_GADGET/configs/c.1/" || kt_fail "cannot link hid.usb0 into the configuration"
+kt_hid_sensor_gadget
 kt_gadget_bind
 three_iio() { [ "$(cat /sys/bus/iio/devices/iio:device*/name 2>/dev/null | grep -cE '^(accel|gyro|magn)_3d$')" = 3 ]; }
 kt_until 10 three_iio || kt_fail "hid-sensor-hub made no accel_3d, gyro_3d and magn_3d within 10 s: $(cat /sys/bus/iio/devices/*/name 2>/dev/null | tr '\n' ' ')"

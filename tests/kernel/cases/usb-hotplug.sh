@@ -24,13 +24,7 @@ for m in dummy_hcd libcomposite usb_f_hid usbhid hid-generic; do kt_load $m; don
 rm -f /etc/udev/rules.d/60-imud.rules /etc/udev/rules.d/61-imud-kt.rules  # another case's
 kt_start_udevd
 
-kt_gadget hidsens 1209 0001 KT-HID-0001 "imud kernel tier HID Sensors hub"
-f=$KT_GADGET/functions/hid.usb0
-mkdir "$f" || kt_fail "cannot make the HID function (usb_f_hid)"
-kt-hid-gadget desc desc.bin > desc.log || kt_fail "$(cat desc.log)"
-echo 16 > "$f/report_length" && echo 1 > "$f/no_out_endpoint" && cat desc.bin > "$f/report_desc" ||
-    kt_fail "cannot configure hid.usb0"
-ln -s "$f" "$KT_GADGET/configs/c.1/" || kt_fail "cannot link hid.usb0 into the configuration"
+kt_hid_sensor_gadget
 
 printf '[usb]\nhotplug = true\n' > imud.conf
 mkdir -p state
@@ -67,14 +61,8 @@ kt_record 75 rec0.csv
 kt-check truth truth.csv rec0.csv --min 60 --by value > check0.txt || kt_fail "hid: after the plug: $(tail -n1 check0.txt)"
 cat check0.txt
 
-bias_of() {
-    sed -n 's/.*"class":"BIAS".*"gyro_x":\([^,]*\),"gyro_y":\([^,]*\),"gyro_z":\([^,}]*\).*/\1 \2 \3/p' "$1" | head -n1
-}
-same_bias() {
-    echo "$1 $2" | awk '{ for (i = 1; i <= 3; i++) { d = $i - $(i + 3); if (d < 0) d = -d; if (d > 1e-6) exit 1 } }'
-}
 imuctl -s "$KT_SOCK" -j bias > bias0.json || kt_fail "imuctl bias failed: $(cat bias0.json)"
-b0=$(bias_of bias0.json)
+b0=$(kt_bias_of bias0.json)
 [ -n "$b0" ] || kt_fail "no bias: $(cat bias0.json)"
 echo "$b0" | awk '{ exit !($1 != 0 || $2 != 0 || $3 != 0) }' || kt_fail "the static bias is still 0 after 75 samples"
 kt_log "bias: $b0 deg/s"
@@ -99,8 +87,8 @@ kt_record 25 rec1-settle.csv
 kt_record 20 rec1.csv
 kt-check truth truth.csv rec1.csv --min 20 --by value > check1.txt || kt_fail "hid: after the replug: $(tail -n1 check1.txt)"
 imuctl -s "$KT_SOCK" -j bias > bias1.json
-b1=$(bias_of bias1.json)
-same_bias "$b0" "$b1" || kt_fail "bias after the replug $b1 differs from the saved $b0"
+b1=$(kt_bias_of bias1.json)
+kt_same_bias "$b0" "$b1" || kt_fail "bias after the replug $b1 differs from the saved $b0"
 kt_log "bias after the replug: $b1 deg/s"
 
 # 3. The kernel serves the hub as IIO: the same plug gets the iio: backend.

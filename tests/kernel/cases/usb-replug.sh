@@ -18,13 +18,7 @@ for m in hid_sensor_accel_3d hid_sensor_gyro_3d hid_sensor_magn_3d hid_sensor_tr
 done
 for m in dummy_hcd libcomposite usb_f_hid usbhid hid-generic; do kt_load $m; done
 
-kt_gadget hidsens 1209 0001 KT-HID-0001 "imud kernel tier HID Sensors hub"
-f=$KT_GADGET/functions/hid.usb0
-mkdir "$f" || kt_fail "cannot make the HID function (usb_f_hid)"
-kt-hid-gadget desc desc.bin > desc.log || kt_fail "$(cat desc.log)"
-echo 16 > "$f/report_length" && echo 1 > "$f/no_out_endpoint" && cat desc.bin > "$f/report_desc" ||
-    kt_fail "cannot configure hid.usb0"
-ln -s "$f" "$KT_GADGET/configs/c.1/" || kt_fail "cannot link hid.usb0 into the configuration"
+kt_hid_sensor_gadget
 kt_gadget_bind
 kt_until 10 kt_usb_node hidraw 1209 0001 > node.txt || kt_fail "no hidraw node for 1209:0001 within 10 s of binding"
 # 40 ms between report bursts: the IIO backend pairs accel and gyro by nearest timestamp, and
@@ -45,17 +39,10 @@ kt_bg events.log imuctl -s "$KT_SOCK" -j watch --streams bias -r 1
 events=$KT_PID
 state_file=state/usb-KT-HID-0001-hid.json
 
-# bias_of FILE: "x y z" of the BIAS object in FILE (deg/s).
-bias_of() {
-    sed -n 's/.*"class":"BIAS".*"gyro_x":\([^,]*\),"gyro_y":\([^,]*\),"gyro_z":\([^,}]*\).*/\1 \2 \3/p' "$1" | head -n1
-}
-same_bias() {
-    echo "$1 $2" | awk '{ for (i = 1; i <= 3; i++) { d = $i - $(i + 3); if (d < 0) d = -d; if (d > 1e-6) exit 1 } }'
-}
 # The static bias is fixed once 1 s of samples has gone by.
 kt_record 75 rec0.csv
 imuctl -s "$KT_SOCK" -j bias > bias0.json || kt_fail "imuctl bias failed: $(cat bias0.json)"
-b0=$(bias_of bias0.json)
+b0=$(kt_bias_of bias0.json)
 [ -n "$b0" ] || kt_fail "no bias before the replug: $(cat bias0.json)"
 echo "$b0" | awk '{ exit !($1 != 0 || $2 != 0 || $3 != 0) }' || kt_fail "the static bias is still 0 after 75 samples"
 kt_log "bias before the replug: $b0 deg/s"
@@ -78,8 +65,8 @@ rc=$?
 cat check1.txt
 [ $rc -eq 0 ] || kt_fail "after the replug: $(tail -n1 check1.txt)"
 imuctl -s "$KT_SOCK" -j bias > bias1.json
-b1=$(bias_of bias1.json)
-same_bias "$b0" "$b1" || kt_fail "bias after the replug $b1 differs from $b0 before"
+b1=$(kt_bias_of bias1.json)
+kt_same_bias "$b0" "$b1" || kt_fail "bias after the replug $b1 differs from $b0 before"
 imuctl -s "$KT_SOCK" -j devices > devices1.json
 grep -q '"reconnects":1' devices1.json || kt_fail "the hid: backend did not count one reconnect: $(grep -o '"stats":{[^}]*}' devices1.json)"
 
@@ -100,9 +87,9 @@ grep -q '"restored":true' devices.json || kt_fail "the re-added device did not r
 grep -q '"id":"usb-KT-HID-0001-hid"' devices.json || kt_fail "the re-added device has another id: $(grep -o '"id":"[^"]*"' devices.json)"
 kt_record 20 rec2.csv
 imuctl -s "$KT_SOCK" -j bias > bias2.json
-b2=$(bias_of bias2.json)
+b2=$(kt_bias_of bias2.json)
 kt_log "bias after remove + add: $b2 deg/s"
-same_bias "$b0" "$b2" || kt_fail "bias after remove + add $b2 differs from the saved $b0"
+kt_same_bias "$b0" "$b2" || kt_fail "bias after remove + add $b2 differs from the saved $b0"
 kt-check truth truth.csv rec2.csv --min 20 --by value > check2.txt || kt_fail "after remove + add: $(tail -n1 check2.txt)"
 cat check2.txt
 

@@ -169,6 +169,32 @@ kt_gadget_remove() {
     KT_GADGET=""
 }
 
+# kt_hid_sensor_gadget: the HID Sensors hub of the USB cases (kt-hid-gadget's descriptor on one
+# usb_f_hid function of gadget 1209:0001, serial KT-HID-0001), not yet bound; the player writes
+# /dev/hidg0 once it is. no_out_endpoint: SET_REPORT comes through ep0 and read() (f_hid STALLs
+# it otherwise).
+kt_hid_sensor_gadget() {
+    local f
+    kt_gadget hidsens 1209 0001 KT-HID-0001 "imud kernel tier HID Sensors hub"
+    f=$KT_GADGET/functions/hid.usb0
+    mkdir "$f" || kt_fail "cannot make the HID function (usb_f_hid)"
+    kt-hid-gadget desc "$KT_DIR/desc.bin" > "$KT_DIR/desc.log" || kt_fail "$(cat "$KT_DIR/desc.log")"
+    echo 16 > "$f/report_length" && echo 1 > "$f/no_out_endpoint" &&
+        cat "$KT_DIR/desc.bin" > "$f/report_desc" && echo 0 > "$f/protocol" &&
+        echo 0 > "$f/subclass" || kt_fail "cannot configure hid.usb0"
+    ln -s "$f" "$KT_GADGET/configs/c.1/" || kt_fail "cannot link hid.usb0 into the configuration"
+}
+
+# kt_bias_of FILE: "x y z" of the first BIAS object in FILE (deg/s).
+kt_bias_of() {
+    sed -n 's/.*"class":"BIAS".*"gyro_x":\([^,]*\),"gyro_y":\([^,]*\),"gyro_z":\([^,}]*\).*/\1 \2 \3/p' "$1" | head -n1
+}
+
+# kt_same_bias "X Y Z" "X Y Z": true when the two biases agree within 1e-6 deg/s on every axis.
+kt_same_bias() {
+    echo "$1 $2" | awk '{ for (i = 1; i <= 3; i++) { d = $i - $(i + 3); if (d < 0) d = -d; if (d > 1e-6) exit 1 } }'
+}
+
 # kt_usb_node CLASS VID PID: prints the /dev node of class CLASS (hidraw, tty) whose USB
 # device has this VID:PID, by walking sysfs up from /sys/class/CLASS/*/device.
 kt_usb_node() {
