@@ -40,10 +40,12 @@ if(TARGET imuctl AND TARGET imud_estimator)
   endif()
   target_compile_definitions(offline_cli_tests PRIVATE
     IMUCTL_PATH="$<TARGET_FILE:imuctl>"
+    IMUD_PAPER_PLOTS_PATH="${PROJECT_SOURCE_DIR}/tools/paper_plots.py"
     IMUD_DATA_DIR_DEFAULT="${IMUD_DATA_DIR}")
   add_dependencies(offline_cli_tests imuctl)
-  # The plot test runs tools/paper_plots.py from the source tree.
+  # The plot test runs tools/paper_plots.py from the source tree (IMUD_PAPER_PLOTS_PATH), so
+  # a build directory outside the tree works too.
   gtest_discover_tests(offline_cli_tests
-    PROPERTIES ENVIRONMENT "IMUD_DATA_DIR=${IMUD_DATA_DIR};IMUD_PAPER_PLOTS=${PROJECT_SOURCE_DIR}/tools/paper_plots.py"
+    PROPERTIES ENVIRONMENT "IMUD_DATA_DIR=${IMUD_DATA_DIR}"
     DISCOVERY_TIMEOUT 30)
 endif()

@@ -444,7 +444,8 @@ TEST(ImuctlPaperTable, TrialTableUsesTheMotionPhases) {
 
 TEST(ImuctlPaperTable, PlotsWriteSeriesAndPngs) {
     TempDir d;
-    const auto r = run_imuctl({"paper-table", "--sim", "--sim-seconds", "600", "--plots", d.path()});
+    const auto r = run_imuctl({"paper-table", "--sim", "--sim-seconds", "600", "--plots", d.path(),
+                               "--plot-script", IMUD_PAPER_PLOTS_PATH});
     ASSERT_EQ(r.code, 0) << r.err << r.out;
     EXPECT_NE(r.out.find("none"), std::string::npos);
     const Table series = read_table(slurp(d.file("paper_series_sim.csv")));
