@@ -7,25 +7,12 @@
 #include <cmath>
 #include <cstdio>
 
+#include "devices/format_number.hpp"
 #include "devices/hid/hid_sysfs.hpp"
 #include "devices/iio/iio_discovery.hpp"
 
 namespace imud {
 namespace {
-
-std::optional<std::uint16_t> parse_hex16(const std::string& s) {
-    if (s.empty() || s.size() > 4) return std::nullopt;
-    unsigned v = 0;
-    for (char c : s) {
-        int d = -1;
-        if (c >= '0' && c <= '9') d = c - '0';
-        if (c >= 'a' && c <= 'f') d = c - 'a' + 10;
-        if (c >= 'A' && c <= 'F') d = c - 'A' + 10;
-        if (d < 0) return std::nullopt;
-        v = v * 16 + static_cast<unsigned>(d);
-    }
-    return static_cast<std::uint16_t>(v);
-}
 
 std::string vidpid(std::uint16_t vid, std::uint16_t pid) {
     char buf[16];

@@ -5,35 +5,18 @@
 #include <iterator>
 
 #include "devices/device.hpp"
+#include "devices/format_number.hpp"
 
 namespace imud::hid {
 namespace fs = std::filesystem;
-namespace {
 
-std::string read_line(const fs::path& p) {
+std::string read_sysfs_line(const fs::path& p) {
     std::ifstream f(p);
     std::string s;
     std::getline(f, s);
     while (!s.empty() && (s.back() == '\n' || s.back() == '\r' || s.back() == ' ')) s.pop_back();
     return s;
 }
-
-std::optional<std::uint16_t> read_hex16(const fs::path& p) {
-    const std::string s = read_line(p);
-    if (s.empty() || s.size() > 4) return std::nullopt;
-    unsigned v = 0;
-    for (char c : s) {
-        const int d = (c >= '0' && c <= '9')   ? c - '0'
-                      : (c >= 'a' && c <= 'f') ? c - 'a' + 10
-                      : (c >= 'A' && c <= 'F') ? c - 'A' + 10
-                                               : -1;
-        if (d < 0) return std::nullopt;
-        v = v * 16 + static_cast<unsigned>(d);
-    }
-    return static_cast<std::uint16_t>(v);
-}
-
-}  // namespace
 
 std::string hidraw_name(const std::string& dev_path) {
     std::error_code ec;
@@ -75,14 +58,14 @@ std::optional<UsbIdentity> usb_identity_of(const fs::path& dir) {
     for (int depth = 0; depth < 8 && d.has_parent_path() && d != d.root_path();
          ++depth, d = d.parent_path()) {
         if (!fs::exists(d / "idVendor", ec)) continue;
-        const auto vid = read_hex16(d / "idVendor");
-        const auto pid = read_hex16(d / "idProduct");
+        const auto vid = parse_hex16(read_sysfs_line(d / "idVendor"));
+        const auto pid = parse_hex16(read_sysfs_line(d / "idProduct"));
         if (!vid || !pid) return std::nullopt;
         UsbIdentity id;
         id.vid = *vid;
         id.pid = *pid;
-        id.serial = read_line(d / "serial");
-        id.product = read_line(d / "product");
+        id.serial = read_sysfs_line(d / "serial");
+        id.product = read_sysfs_line(d / "product");
         id.sysfs_name = d.filename().string();
         return id;
     }
@@ -99,7 +82,7 @@ std::vector<std::string> iio_devices_of_hid(const fs::path& hid_dir) {
              jt.increment(ec2)) {
             const std::string n = jt->path().filename().string();
             if (n.rfind("iio:device", 0) != 0) continue;
-            const std::string iio_name = read_line(jt->path() / "name");
+            const std::string iio_name = read_sysfs_line(jt->path() / "name");
             out.push_back(iio_name.empty() ? n : n + " (" + iio_name + ")");
         }
     }

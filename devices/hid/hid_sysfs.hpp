@@ -15,6 +15,10 @@
 
 namespace imud::hid {
 
+/// The first line of a sysfs attribute, without its newline and trailing spaces; "" when the
+/// file is missing or unreadable.
+std::string read_sysfs_line(const std::filesystem::path& p);
+
 /// "hidraw3" for "/dev/hidraw3" (a symlink to the node is followed); "" when `dev_path` does
 /// not name a hidraw node.
 std::string hidraw_name(const std::string& dev_path);

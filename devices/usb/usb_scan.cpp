@@ -9,6 +9,7 @@
 #include <memory>
 #include <stdexcept>
 
+#include "devices/format_number.hpp"
 #include "devices/hid/hid_sensors.hpp"
 #include "devices/hid/hid_sysfs.hpp"
 #include "devices/hid/vendor_profiles.hpp"
@@ -17,28 +18,6 @@
 namespace imud::usb {
 namespace fs = std::filesystem;
 namespace {
-
-std::string read_line(const fs::path& p) {
-    std::ifstream f(p);
-    std::string s;
-    std::getline(f, s);
-    while (!s.empty() && (s.back() == '\n' || s.back() == '\r')) s.pop_back();
-    return s;
-}
-
-std::optional<std::uint16_t> hex16(std::string_view s) {
-    if (s.empty() || s.size() > 4) return std::nullopt;
-    unsigned v = 0;
-    for (char c : s) {
-        int d = -1;
-        if (c >= '0' && c <= '9') d = c - '0';
-        if (c >= 'a' && c <= 'f') d = c - 'a' + 10;
-        if (c >= 'A' && c <= 'F') d = c - 'A' + 10;
-        if (d < 0) return std::nullopt;
-        v = v * 16 + static_cast<unsigned>(d);
-    }
-    return static_cast<std::uint16_t>(v);
-}
 
 void add_hidraw(const std::string& root, const std::string& name, std::vector<UsbNode>& out) {
     UsbNode n{"hidraw", "/dev/" + name, false, "", ""};
@@ -76,9 +55,9 @@ std::optional<UsbCandidate> usb_candidate(UsbId id, const std::string& sysfs_nam
     if (!why && !sensors) return std::nullopt;
     c.reason = why ? *why : "HID Sensors hub";
     const fs::path dev = fs::path(root) / "bus/usb/devices" / sysfs_name;
-    c.serial = read_line(dev / "serial");
-    c.manufacturer = read_line(dev / "manufacturer");
-    c.product = read_line(dev / "product");
+    c.serial = hid::read_sysfs_line(dev / "serial");
+    c.manufacturer = hid::read_sysfs_line(dev / "manufacturer");
+    c.product = hid::read_sysfs_line(dev / "product");
     c.uri = suggest_uri(c);
     return c;
 }
@@ -100,8 +79,8 @@ std::vector<UsbId> parse_usb_ids(const std::string& text) {
         pos = end == std::string::npos ? text.size() : end + 1;
         if (item.empty()) continue;
         const auto colon = item.find(':');
-        const auto vid = colon == std::string::npos ? std::nullopt : hex16(item.substr(0, colon));
-        const auto pid = colon == std::string::npos ? std::nullopt : hex16(item.substr(colon + 1));
+        const auto vid = colon == std::string::npos ? std::nullopt : parse_hex16(item.substr(0, colon));
+        const auto pid = colon == std::string::npos ? std::nullopt : parse_hex16(item.substr(colon + 1));
         if (!vid || !pid)
             throw std::invalid_argument("USB id '" + item +
                                         "': expected VID:PID in hex, like 054c:0ce6");
@@ -197,8 +176,8 @@ std::vector<UsbCandidate> scan_usb_sysfs(std::span<const UsbId> configured,
     }
     std::sort(names.begin(), names.end());
     for (const auto& n : names) {
-        const auto vid = hex16(read_line(dir / n / "idVendor"));
-        const auto pid = hex16(read_line(dir / n / "idProduct"));
+        const auto vid = parse_hex16(hid::read_sysfs_line(dir / n / "idVendor"));
+        const auto pid = parse_hex16(hid::read_sysfs_line(dir / n / "idProduct"));
         if (!vid || !pid) continue;
         if (auto c = usb_candidate({*vid, *pid}, n, configured, sysfs_root))
             out.push_back(std::move(*c));
