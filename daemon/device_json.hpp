@@ -20,8 +20,8 @@ struct DeviceView {
     DeviceStatus status;
     std::string method;
     std::uint64_t samples = 0;
-    std::uint64_t dropped = 0;   ///< lost to a full common queue
-    std::uint64_t rejected = 0;  ///< refused by the estimator (NaN, saturation)
+    std::uint64_t dropped = 0;    ///< lost to a full common queue
+    std::uint64_t rejected = 0;   ///< refused by the estimator (NaN, saturation)
     double measured_rate_hz = 0;  ///< from the sample times, 0 until two samples arrived
     std::map<std::string, std::uint64_t> stats;
     bool restored = false;  ///< estimator state came from the state directory

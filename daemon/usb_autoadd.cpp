@@ -41,8 +41,9 @@ AutoOpen hotplug_uri(const usb::UsbCandidate& c) {
         return {"", "its HID reports are neither HID Sensors nor a known vendor layout"};
     }
     if (uri.rfind("serial:", 0) == 0)
-        return {"", "a serial device: its protocol is not in the USB descriptors, so a udev "
-                    "rule names it (imud(8), HOTPLUG)"};
+        return {"",
+                "a serial device: its protocol is not in the USB descriptors, so a udev "
+                "rule names it (imud(8), HOTPLUG)"};
     return {"", "no node imud can read"};
 }
 
@@ -60,12 +61,11 @@ struct UsbAutoAdd::Pending {
     std::string last_error;
 };
 
-UsbAutoAdd::UsbAutoAdd(std::vector<usb::UsbId> configured, Actions actions,
-                       std::string sysfs_root)
+UsbAutoAdd::UsbAutoAdd(std::vector<usb::UsbId> configured, Actions actions, std::string sysfs_root)
     : UsbAutoAdd(std::move(configured), std::move(actions), std::move(sysfs_root), Timing{}) {}
 
-UsbAutoAdd::UsbAutoAdd(std::vector<usb::UsbId> configured, Actions actions,
-                       std::string sysfs_root, Timing timing)
+UsbAutoAdd::UsbAutoAdd(std::vector<usb::UsbId> configured, Actions actions, std::string sysfs_root,
+                       Timing timing)
     : configured_(std::move(configured)),
       actions_(std::move(actions)),
       sysfs_root_(std::move(sysfs_root)),
@@ -169,7 +169,7 @@ void UsbAutoAdd::settle(Pending& p, Clock::time_point now, bool& done) {
     }
     if (!settled || how.uri.empty()) {
         if (late) {
-            const std::string why = !p.last_error.empty() ? "cannot open: " + p.last_error
+            const std::string why = !p.last_error.empty()  ? "cannot open: " + p.last_error
                                     : !how.why_not.empty() ? how.why_not
                                                            : "its nodes kept changing";
             log::warn(label(p.event) + ", " + cand->reason + ": not opened within " +
@@ -188,8 +188,7 @@ void UsbAutoAdd::settle(Pending& p, Clock::time_point now, bool& done) {
             std::lock_guard lock(mu_);
             opened_[p.event.sysfs_name] = name;
         }
-        log::info(label(p.event) + ", " + cand->reason + ": opened " + name + " (" +
-                  how.uri + ")");
+        log::info(label(p.event) + ", " + cand->reason + ": opened " + name + " (" + how.uri + ")");
         done = true;
     } catch (const std::exception& err) {
         p.last_error = err.what();  // e.g. the node is not readable yet: try again

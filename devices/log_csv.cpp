@@ -1,11 +1,12 @@
 #include "devices/log_csv.hpp"
-#include "devices/units.hpp"
 
 #include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstring>
 #include <numbers>
+
+#include "devices/units.hpp"
 
 namespace imud {
 

@@ -1,6 +1,5 @@
 // Blocking client: buffers partial lines, sets aside objects request() was not waiting for.
 #include "ipc/client.hpp"
-#include "ipc/sys_error.hpp"
 
 #include <poll.h>
 #include <sys/socket.h>
@@ -10,6 +9,8 @@
 #include <cerrno>
 #include <cstring>
 #include <system_error>
+
+#include "ipc/sys_error.hpp"
 
 namespace imud::ipc {
 namespace {

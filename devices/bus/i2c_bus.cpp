@@ -252,9 +252,9 @@ void I2cBus::read_chunk(std::uint8_t reg, std::span<std::uint8_t> out) {
             auto a = smbus_block_read(wire, static_cast<std::uint8_t>(out.size()), d);
             if (xioctl(fd_, I2C_SMBUS, &a) < 0) fail("read", reg, out.size(), errno);
             if (d.block[0] != out.size())
-                throw BusError(name_ + ": short SMBus block read at register " + format_hex_byte(reg) + ": " +
-                               std::to_string(d.block[0]) + " of " + std::to_string(out.size()) +
-                               " bytes");
+                throw BusError(name_ + ": short SMBus block read at register " +
+                               format_hex_byte(reg) + ": " + std::to_string(d.block[0]) + " of " +
+                               std::to_string(out.size()) + " bytes");
             std::memcpy(out.data(), &d.block[1], out.size());
             return;
         }

@@ -102,7 +102,8 @@ void SpiBus::transfer(std::vector<std::uint8_t>& tx, std::vector<std::uint8_t>& 
             r < 0 ? std::strerror(errno)
                   : "moved " + std::to_string(r) + " of " + std::to_string(tx.size()) + " bytes";
         throw BusError(path_ + ": " + what + " of " + std::to_string(n) + " byte" +
-                       (n == 1 ? "" : "s") + " at register " + format_hex_byte(reg) + " failed: " + why);
+                       (n == 1 ? "" : "s") + " at register " + format_hex_byte(reg) +
+                       " failed: " + why);
     }
 }
 

@@ -1,11 +1,12 @@
 #include "devices/hid/hid_sensors.hpp"
-#include "devices/format_number.hpp"
-#include "devices/units.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <numbers>
+
+#include "devices/format_number.hpp"
+#include "devices/units.hpp"
 
 namespace imud::hid {
 namespace {
@@ -155,7 +156,8 @@ SensorLayout find_sensors(Descriptor d) {
         const auto base = unit_base(k, fx.unit);
         if (!base)
             throw DescriptorError(std::string("HID report descriptor: ") + sensor_kind_name(k) +
-                                  " uses unit " + format_hex(fx.unit) + ", which imud cannot convert");
+                                  " uses unit " + format_hex(fx.unit) +
+                                  ", which imud cannot convert");
         s.scale = *base * std::pow(10.0, fx.unit_exponent);
 
         s.interval = find_variable(d, ReportType::feature, phys, kUsageReportInterval);

@@ -1,7 +1,8 @@
 #include "devices/hid/report_descriptor.hpp"
-#include "devices/format_number.hpp"
 
 #include <string>
+
+#include "devices/format_number.hpp"
 
 namespace imud::hid {
 namespace {

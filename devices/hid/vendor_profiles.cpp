@@ -1,11 +1,11 @@
 #include "devices/hid/vendor_profiles.hpp"
-#include "devices/units.hpp"
 
 #include <numbers>
 
+#include "devices/units.hpp"
+
 namespace imud::hid {
 namespace {
-
 
 // Sony's own Linux driver, drivers/hid/hid-playstation.c ("Copyright (c) 2020-2022 Sony
 // Interactive Entertainment"), documents these reports:

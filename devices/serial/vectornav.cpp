@@ -10,7 +10,6 @@
 namespace imud::serial {
 namespace {
 
-
 std::optional<unsigned> parse_hex(std::string_view s) {
     unsigned v = 0;
     for (char c : s) {

@@ -18,7 +18,6 @@ namespace imud {
 
 struct DeviceUri;
 
-
 /// Everything the simulation can vary. SI units (rad/s, m/s², µT, °C, s) unless the name says
 /// otherwise; the URI takes degrees (see docs/devices.md) and from_uri() converts.
 struct SimConfig {

@@ -79,8 +79,10 @@ std::vector<UsbId> parse_usb_ids(const std::string& text) {
         pos = end == std::string::npos ? text.size() : end + 1;
         if (item.empty()) continue;
         const auto colon = item.find(':');
-        const auto vid = colon == std::string::npos ? std::nullopt : parse_hex16(item.substr(0, colon));
-        const auto pid = colon == std::string::npos ? std::nullopt : parse_hex16(item.substr(colon + 1));
+        const auto vid =
+            colon == std::string::npos ? std::nullopt : parse_hex16(item.substr(0, colon));
+        const auto pid =
+            colon == std::string::npos ? std::nullopt : parse_hex16(item.substr(colon + 1));
         if (!vid || !pid)
             throw std::invalid_argument("USB id '" + item +
                                         "': expected VID:PID in hex, like 054c:0ce6");

@@ -1,8 +1,9 @@
 #include "tests/chip_models/invensense_icm20948_model.hpp"
-#include "devices/units.hpp"
 
-#include <numbers>
 #include <algorithm>
+#include <numbers>
+
+#include "devices/units.hpp"
 
 namespace imud::models {
 namespace {

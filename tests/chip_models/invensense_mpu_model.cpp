@@ -1,9 +1,10 @@
 #include "tests/chip_models/invensense_mpu_model.hpp"
-#include "devices/units.hpp"
 
-#include <numbers>
 #include <algorithm>
 #include <cmath>
+#include <numbers>
+
+#include "devices/units.hpp"
 
 namespace imud::models {
 namespace {

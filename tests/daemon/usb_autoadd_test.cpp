@@ -153,7 +153,7 @@ TEST(UsbAutoAdd, SkipsADeviceAlreadyOpenAndRetriesAFailedOpen) {
     t.add_hid(1, "1-2", "1d6b", "0104", "HUB43", kHub);
     Recorder r;
     r.open_uris = {"hid:1d6b:0104:HUB42?rate=100"};  // in imud.conf
-    r.failures_left = 2;                                // the node is not readable yet, twice
+    r.failures_left = 2;                             // the node is not readable yet, twice
     UsbAutoAdd a({}, r.actions(), t.root(), kFast);
     a.post(event(true, 0x1d6b, 0x0104, "1-1"));
     a.post(event(true, 0x1d6b, 0x0104, "1-2"));

@@ -2,8 +2,8 @@
 // "75 65 01 02 02 01 E0 C6"); the IMU data packets are built from the field descriptions
 // (set 0x80, fields 0x04/0x05/0x06/0x12, big-endian), since no decoded data example was found.
 #include "devices/serial/mip.hpp"
-#include "devices/units.hpp"
 
+#include "devices/units.hpp"
 #include "tests/serial/frames.hpp"
 
 #include <gtest/gtest.h>
@@ -19,7 +19,6 @@ using test::cat;
 using test::mip_gps_time;
 using test::mip_packet;
 using test::mip_vec3;
-
 
 Bytes imu_packet(float a, float g, float m) {
     return mip_packet(0x80, {mip_vec3(0x04, a, -a, 1.0f), mip_vec3(0x05, g, 0.0f, -g),

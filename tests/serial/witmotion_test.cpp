@@ -2,8 +2,8 @@
 // the frames are built from the protocol description (0x55 TYPE d0..d7 SUM, int16 LE):
 // accel = raw/32768·16 g, gyro = raw/32768·2000 °/s, temperature = raw/100 °C.
 #include "devices/serial/witmotion.hpp"
-#include "devices/units.hpp"
 
+#include "devices/units.hpp"
 #include "tests/serial/frames.hpp"
 
 #include <gtest/gtest.h>

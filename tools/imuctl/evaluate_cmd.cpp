@@ -19,7 +19,6 @@
 #include <cmath>
 #include <iostream>
 #include <memory>
-#include <numbers>
 
 namespace imuctl {
 

@@ -32,7 +32,6 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
-#include <numbers>
 #include <sstream>
 #include <sys/wait.h>
 

@@ -1,4 +1,5 @@
 #include "devices/chips/invensense/ak09916.hpp"
+
 #include "devices/format_number.hpp"
 
 namespace imud::chips::inv {
@@ -18,8 +19,9 @@ void Ak09916::probe() {
     std::uint8_t wia[2] = {};
     bus_->read(kRegWia1, wia);
     if (wia[0] != kCompanyId || wia[1] != kDeviceId)
-        throw DeviceError(bus_->name() + ": found WIA1/WIA2 " + format_hex_byte(wia[0]) + "/" + format_hex_byte(wia[1]) +
-                          ", expected " + format_hex_byte(kCompanyId) + "/" + format_hex_byte(kDeviceId) + " (ak09916)");
+        throw DeviceError(bus_->name() + ": found WIA1/WIA2 " + format_hex_byte(wia[0]) + "/" +
+                          format_hex_byte(wia[1]) + ", expected " + format_hex_byte(kCompanyId) +
+                          "/" + format_hex_byte(kDeviceId) + " (ak09916)");
     bus_->write_u8(kRegCntl3, kCntl3Srst);  // clears itself; not polled (see ak8963.cpp)
     timing_.sleep(timing_.mag_mode_wait);
     bus_->write_u8(

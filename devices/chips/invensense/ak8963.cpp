@@ -1,4 +1,5 @@
 #include "devices/chips/invensense/ak8963.hpp"
+
 #include "devices/format_number.hpp"
 
 namespace imud::chips::inv {

@@ -1,8 +1,9 @@
 #include "devices/chips/invensense/icm20948.hpp"
-#include "devices/format_number.hpp"
 
 #include <algorithm>
 #include <cmath>
+
+#include "devices/format_number.hpp"
 
 namespace imud::chips::inv {
 namespace {
@@ -152,8 +153,8 @@ void Icm20948::probe() {
     bank_ = 0xff;  // whatever was selected before, make it known
     const std::uint8_t who = rd({0, kWhoAmIReg});
     if (who != kWhoAmI)
-        throw DeviceError(bus_->name() + ": found WHO_AM_I " + format_hex_byte(who) + ", expected " +
-                          format_hex_byte(kWhoAmI) + " (icm20948)");
+        throw DeviceError(bus_->name() + ": found WHO_AM_I " + format_hex_byte(who) +
+                          ", expected " + format_hex_byte(kWhoAmI) + " (icm20948)");
     reset();
     wr({0, kPwrMgmt1}, kPwrClkAuto);  // out of sleep (reset value 0x41), best clock
     wr({0, kPwrMgmt2}, 0x00);         // accel and gyro on

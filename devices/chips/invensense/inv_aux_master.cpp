@@ -1,8 +1,9 @@
 #include "devices/chips/invensense/inv_aux_master.hpp"
-#include "devices/format_number.hpp"
 
 #include <cstdio>
 #include <thread>
+
+#include "devices/format_number.hpp"
 
 namespace imud::chips::inv {
 
@@ -45,7 +46,8 @@ std::uint8_t AuxMasterBus::transact(bool read, std::uint8_t reg, std::uint8_t da
         if (st & kMstStatusSlv4Done) return read ? port_.slv4_data_in() : 0;
         timing_.sleep(timing_.aux_poll);
     }
-    throw bus::BusError(name() + ": no SLV4_DONE for register " + format_hex_byte(reg) + " (I2C master off?)");
+    throw bus::BusError(name() + ": no SLV4_DONE for register " + format_hex_byte(reg) +
+                        " (I2C master off?)");
 }
 
 }  // namespace imud::chips::inv

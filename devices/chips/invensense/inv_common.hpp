@@ -26,7 +26,6 @@ std::size_t find_name(const Table& t, const std::string& name, const std::string
     throw DeviceError(what + ": '" + name + "' is not one of " + known);
 }
 
-
 /// Signed 16-bit from two bytes, high byte first (all InvenSense data registers).
 inline std::int16_t be16(const std::uint8_t* p) {
     return static_cast<std::int16_t>(static_cast<std::uint16_t>((p[0] << 8) | p[1]));
@@ -65,7 +64,6 @@ struct InvTiming {
 };
 /// Real-time waits (std::this_thread::sleep_for).
 InvTiming default_timing();
-
 
 /// Index of `name` in `menu` (a FullScale table or a bandwidth list); -1 when absent.
 template <class Table, class NameOf>

@@ -86,15 +86,15 @@ void InvMpuCore::probe() {
     const std::uint8_t who = bus_->read_u8(mpu::kWhoAmI);
     const InvMpuHw* found = inv_mpu_hw_by_who_am_i(who);
     if (!found)
-        throw DeviceError(bus_->name() + ": found WHO_AM_I " + format_hex_byte(who) + ", expected " +
-                          format_hex_byte(hw_->who_am_i) + " (" + hw_->name +
+        throw DeviceError(bus_->name() + ": found WHO_AM_I " + format_hex_byte(who) +
+                          ", expected " + format_hex_byte(hw_->who_am_i) + " (" + hw_->name +
                           "); known: " + inv_mpu_known_ids());
     warning_.clear();
     if (found != hw_) {
         // Same register layout, other variant (a "MPU-9250" board carrying an MPU-6500 is common):
         // run as what was found, so the FIFO size, temperature and magnetometer are right.
-        warning_ = bus_->name() + ": chip=" + hw_->name + " but WHO_AM_I " + format_hex_byte(who) + " is " +
-                   found->name + "; running as " + found->name;
+        warning_ = bus_->name() + ": chip=" + hw_->name + " but WHO_AM_I " + format_hex_byte(who) +
+                   " is " + found->name + "; running as " + found->name;
         std::fprintf(stderr, "imud: warning: %s\n", warning_.c_str());
         const std::string dlpf_name = hw_->dlpf[cfg_.dlpf].name;
         hw_ = found;

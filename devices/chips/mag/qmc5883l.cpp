@@ -1,11 +1,12 @@
 // QMC5883L driver: chip id, soft reset, continuous mode, status-gated data reads.
 #include "devices/chips/mag/qmc5883l.hpp"
-#include "devices/format_number.hpp"
 
 #include <array>
 #include <chrono>
 #include <cstdio>
 #include <thread>
+
+#include "devices/format_number.hpp"
 
 namespace imud::chips {
 namespace {
@@ -26,7 +27,8 @@ public:
         const std::uint8_t id = bus_->read_u8(q::kChipId);
         if (id != q::kChipIdValue)
             throw DeviceError("qmc5883l on " + bus_->name() + ": chip id register 0x0d reads " +
-                              format_hex_byte(id) + " (expected " + format_hex_byte(q::kChipIdValue) + ")");
+                              format_hex_byte(id) + " (expected " +
+                              format_hex_byte(q::kChipIdValue) + ")");
         // SOFT_RST restores every register's default (Control Register 2); the bit then reads
         // back 0. The reset takes effect at once on the chips we know, the poll is a bound.
         bus_->write_u8(q::kControl2, q::kSoftRst);

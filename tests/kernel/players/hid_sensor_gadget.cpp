@@ -24,7 +24,6 @@
 // period with the same i, so the log holds only what reached the host. A second thread logs the
 // payload of every SET_REPORT the host sends (with no_out_endpoint=1, f_hid hands them to read();
 // it keeps only the latest one, so a burst may show only its last report), one hex line each.
-#include <numbers>
 #include <fcntl.h>
 #include <signal.h>
 #include <unistd.h>
@@ -36,6 +35,7 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <numbers>
 #include <string>
 #include <thread>
 #include <vector>
@@ -47,7 +47,6 @@ using namespace imud;
 using namespace imud::kernel_tier;
 
 namespace {
-
 
 // One sensor of the hub: its report ID, collection usage, change-sensitivity usage, first data
 // usage and unit exponent (as a signed power of ten).

@@ -23,7 +23,7 @@ TruthSample trajectory(std::uint64_t index) {
     const double k = static_cast<double>(index);
     for (std::size_t i = 0; i < 3; ++i) {
         const double phase = 2.1 * static_cast<double>(i);
-        s.gyr[i] = 1.5 * std::sin(0.9 * k + phase);       // ≤ 86 °/s
+        s.gyr[i] = 1.5 * std::sin(0.9 * k + phase);                     // ≤ 86 °/s
         s.acc[i] = 0.6 * kStandardGravity * std::cos(0.7 * k + phase);  // ≤ 0.6 g
     }
     s.mag = {30.0 * std::cos(0.01 * k), 30.0 * std::sin(0.01 * k), -24.0};  // 0.3 µT per sample
