@@ -135,8 +135,9 @@ _/usr/lib/udev/rules.d/60-imud.rules_, _/usr/lib/systemd/system/imud-device@.ser
 	Hotplug, see HOTPLUG.
 
 _/usr/lib/udev/rules.d/61-imud-hidraw.rules_
-	Gives the hidraw nodes of the USB IMUs imud knows (*imuctl devices
-	--known*) to group imud, so that imud can open them after dropping root.
+	Gives the hidraw nodes of the USB IMUs imud knows (listed by
+	*imuctl devices --known*) to group imud, so that imud can open them
+	after dropping root.
 
 _/run/imud/imud.sock_
 	The socket (when run as root or by systemd). Mode 0660; its group is the
