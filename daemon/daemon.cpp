@@ -5,6 +5,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <filesystem>
 #include <functional>
 #include <map>
 #include <memory>
@@ -103,6 +104,11 @@ std::unique_ptr<UsbAutoAdd> start_usb_hotplug(
         return nullptr;
     }
     log::info("watching USB for IMUs (libusb hotplug)");
+    // Debian's libusb takes its hotplug events from systemd-udevd's monitor, not the kernel's.
+    std::error_code ec;
+    if (!std::filesystem::exists("/run/udev/control", ec))
+        log::warn("[usb] hotplug: systemd-udevd does not seem to run (no /run/udev/control); a "
+                  "libusb built with udev gets no hotplug events without it");
     return a;
 }
 

@@ -219,7 +219,8 @@ keeps its state and reopens it when the node returns.
 
 *imud's own USB hotplug*: with *hotplug = true* in the *[usb]* table of
 *imud.conf*(5), imud watches USB itself (libusb hotplug; Debian's libusb
-takes its events from systemd-udevd, which must run). A device that is
+takes its events from systemd-udevd, which must run: imud warns at start
+when it finds no _/run/udev/control_). A device that is
 plugged in, or is attached when imud starts, is opened when it is an IMU
 imud can read without being told the protocol: a HID Sensors hub (as
 *hid:*_VID_*:*_PID_*:*_serial_, or as *iio:*_HID device_ when the kernel's

@@ -125,7 +125,11 @@ class UsbHotplugConfigTest(DaemonTest):
         d = self.daemon(devices=["sim:?rate=50"],
                         config='[usb]\nhotplug = true\nids = ["1209:0001"]\n')
         first_sample(d.socket)
-        self.assertIn("watching USB for IMUs (libusb hotplug)", d.read_log())
+        log = d.read_log()
+        self.assertIn("watching USB for IMUs (libusb hotplug)", log)
+        # Without systemd-udevd a udev-built libusb hears of no plug: imud says so.
+        warned = "systemd-udevd does not seem to run" in log
+        self.assertEqual(warned, not os.path.exists("/run/udev/control"), log)
 
     def test_hotplug_is_off_by_default(self):
         d = self.daemon(devices=["sim:?rate=50"], config="")

@@ -37,6 +37,7 @@ start_imud() {
     kt_until 5 grep -q "watching USB for IMUs" "$1" || { cat "$1"; kt_fail "imud did not start its USB watcher: $(tail -n1 "$1")"; }
 }
 start_imud imud.log
+grep -q "systemd-udevd does not seem to run" imud.log && kt_fail "imud says udevd is not running, but it is"
 imuctl -s "$KT_SOCK" -j devices > devices.json
 grep -q '"class":"DEVICE"' devices.json && kt_fail "imud opened a device before the plug: $(cut -c1-200 devices.json)"
 kt_bg events.log imuctl -s "$KT_SOCK" -j watch --streams bias -r 1
