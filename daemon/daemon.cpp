@@ -260,7 +260,7 @@ int run_daemon(const CommandLine& cl) {
 
     systemd::notify_stopping();
     log::info("stopping");
-    usb_hotplug.reset();     // no more opens from USB events
+    usb_hotplug.reset();   // no more opens from USB events
     devices.remove_all();  // stops the device threads and saves every estimator state
     running = false;
     queue.close();
