@@ -9,10 +9,7 @@
 #@ binaries: imud imuctl kt-hid-gadget kt-check
 #@ timeout: 60
 # hid-sensor-hub must not own the hub here (hid-iio, if it ran first, loaded it).
-for m in hid_sensor_accel_3d hid_sensor_gyro_3d hid_sensor_magn_3d hid_sensor_trigger \
-         hid_sensor_iio_common hid_sensor_hub; do
-    [ -d "/sys/module/$m" ] && { rmmod "$m" || kt_fail "cannot unload $m (the hub would be IIO)"; }
-done
+kt_unload_hid_sensor_hub
 for m in dummy_hcd libcomposite usb_f_hid usbhid hid-generic; do kt_load $m; done
 
 kt_hid_sensor_gadget
@@ -32,10 +29,7 @@ kt_record 60 rec.csv
 imuctl -s "$KT_SOCK" -j devices > devices.json
 cat player.log devices.json
 head -n 3 rec.csv
-kt-check truth truth.csv rec.csv --min 60 --by value --mag > check.txt
-rc=$?
-cat check.txt
-[ $rc -eq 0 ] || kt_fail "$(tail -n1 check.txt)"
+kt_check rec.csv "" --min 60 --by value --mag
 grep -q '"id":"usb-KT-HID-0001-hid"' devices.json || kt_fail "stable id is not the USB serial: $(grep -o '"id":"[^"]*"' devices.json)"
 grep -q '"feature_errors":0' devices.json || kt_fail "SET_REPORT failed: $(grep -o '"stats":{[^}]*}' devices.json)"
 grep -q '"reports_bad":0' devices.json || kt_fail "undecodable reports: $(grep -o '"stats":{[^}]*}' devices.json)"

@@ -33,10 +33,7 @@ kt_record 60 rec.csv
 imuctl -s "$KT_SOCK" -j devices > devices.json
 cat player.log devices.json
 head -n 3 rec.csv
-kt-check truth truth.csv rec.csv --min 60 --by value --mag > check.txt
-rc=$?
-cat check.txt
-[ $rc -eq 0 ] || kt_fail "$(tail -n1 check.txt)"
+kt_check rec.csv "" --min 60 --by value --mag
 grep -q '"model":"accel_3d+gyro_3d+magn_3d"' devices.json ||
     kt_fail "the IMU is not accel_3d+gyro_3d+magn_3d grouped: $(grep -o '"model":"[^"]*"' devices.json)"
 

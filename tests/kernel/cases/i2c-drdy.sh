@@ -24,8 +24,5 @@ kt_wait_running 20
 kt_record 40 rec.csv
 imuctl -s "$KT_SOCK" -j devices > devices.json
 cat player.log devices.json
-kt-check truth truth.csv rec.csv --min 40 --by time --mag > check.txt
-rc=$?
-cat check.txt
-[ $rc -eq 0 ] || kt_fail "$(tail -n1 check.txt)"
+kt_check rec.csv "" --min 40 --by time --mag
 grep -q '"bus_errors":0' devices.json || kt_fail "imud counted bus errors: $(grep -o '"stats":{[^}]*}' devices.json)"

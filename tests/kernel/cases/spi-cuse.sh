@@ -19,7 +19,4 @@ kt_wait_running 20
 kt_record 40 rec.csv
 imuctl -s "$KT_SOCK" -j devices > devices.json
 cat devices.json
-kt-check truth truth.csv rec.csv --min 40 --by value --mag --max-gaps 0 > check.txt
-rc=$?
-cat check.txt
-[ $rc -eq 0 ] || kt_fail "$(tail -n1 check.txt)"
+kt_check rec.csv "" --min 40 --by value --mag --max-gaps 0

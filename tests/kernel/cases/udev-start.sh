@@ -73,10 +73,7 @@ kt_record 40 rec.csv
 imuctl -s "$KT_SOCK" -j devices > devices.json
 cat player.log devices.json
 head -n 3 rec.csv
-kt-check truth truth.csv rec.csv --min 40 --by value --mag > check.txt
-rc=$?
-cat check.txt
-[ $rc -eq 0 ] || kt_fail "$(tail -n1 check.txt)"
+kt_check rec.csv "" --min 40 --by value --mag
 
 # Unplug: udev's remove event runs the remove step, the daemon closes the device.
 kt_gadget_unbind

@@ -15,10 +15,7 @@
 #@ binaries: imud imuctl kt-hid-gadget kt-check
 #@ debs: udev
 #@ timeout: 120
-for m in hid_sensor_accel_3d hid_sensor_gyro_3d hid_sensor_magn_3d hid_sensor_trigger \
-         hid_sensor_iio_common hid_sensor_hub; do
-    [ -d "/sys/module/$m" ] && { rmmod "$m" || kt_fail "cannot unload $m (the hub would be IIO)"; }
-done
+kt_unload_hid_sensor_hub
 for m in dummy_hcd libcomposite usb_f_hid usbhid hid-generic; do kt_load $m; done
 
 rm -f /etc/udev/rules.d/60-imud.rules /etc/udev/rules.d/61-imud-kt.rules  # another case's
@@ -59,13 +56,10 @@ grep '"event":"add"' events.log | head -n1 | cut -c1-300
 grep ": opened" imud.log || kt_fail "imud did not log the opening"
 kt_wait_running 20
 kt_record 75 rec0.csv
-kt-check truth truth.csv rec0.csv --min 60 --by value > check0.txt || kt_fail "hid: after the plug: $(tail -n1 check0.txt)"
-cat check0.txt
+kt_check rec0.csv "hid: after the plug" --min 60 --by value
 
-imuctl -s "$KT_SOCK" -j bias > bias0.json || kt_fail "imuctl bias failed: $(cat bias0.json)"
-b0=$(kt_bias_of bias0.json)
-[ -n "$b0" ] || kt_fail "no bias: $(cat bias0.json)"
-echo "$b0" | awk '{ exit !($1 != 0 || $2 != 0 || $3 != 0) }' || kt_fail "the static bias is still 0 after 75 samples"
+kt_static_bias bias0.json
+b0=$KT_BIAS
 kt_log "bias: $b0 deg/s"
 
 # 2. Unplug: closed and saved; plug in: opened again with the saved state.
@@ -86,7 +80,7 @@ sed -n '/"event":"remove"/,$p' events.log | grep '"event":"add"' | grep -q '"res
 kt_wait_running 20
 kt_record 25 rec1-settle.csv
 kt_record 20 rec1.csv
-kt-check truth truth.csv rec1.csv --min 20 --by value > check1.txt || kt_fail "hid: after the replug: $(tail -n1 check1.txt)"
+kt_check rec1.csv "hid: after the replug" --min 20 --by value
 imuctl -s "$KT_SOCK" -j bias > bias1.json
 b1=$(kt_bias_of bias1.json)
 kt_same_bias "$b0" "$b1" || kt_fail "bias after the replug $b1 differs from the saved $b0"
@@ -110,8 +104,7 @@ imuctl -s "$KT_SOCK" -j devices > devices3.json
 [ "$(grep -o '"class":"DEVICE"' devices3.json | wc -l)" = 1 ] || kt_fail "not one device: $(cut -c1-400 devices3.json)"
 kt_record 25 rec3-settle.csv
 kt_record 20 rec3.csv
-kt-check truth truth.csv rec3.csv --min 20 --by value > check3.txt || kt_fail "iio: after the plug: $(tail -n1 check3.txt)"
-cat check3.txt
+kt_check rec3.csv "iio: after the plug" --min 20 --by value
 
 # 4. Attached at start.
 kill "$KT_IMUD_PID"

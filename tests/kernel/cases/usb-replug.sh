@@ -12,10 +12,7 @@
 #@ modules: dummy_hcd libcomposite usb_f_hid usbhid hid-generic hid-sensor-hub hid-sensor-accel-3d hid-sensor-gyro-3d hid-sensor-magn-3d
 #@ binaries: imud imuctl kt-hid-gadget kt-check
 #@ timeout: 100
-for m in hid_sensor_accel_3d hid_sensor_gyro_3d hid_sensor_magn_3d hid_sensor_trigger \
-         hid_sensor_iio_common hid_sensor_hub; do
-    [ -d "/sys/module/$m" ] && { rmmod "$m" || kt_fail "cannot unload $m (the hub would be IIO)"; }
-done
+kt_unload_hid_sensor_hub
 for m in dummy_hcd libcomposite usb_f_hid usbhid hid-generic; do kt_load $m; done
 
 kt_hid_sensor_gadget
@@ -41,10 +38,8 @@ state_file=state/usb-KT-HID-0001-hid.json
 
 # The static bias is fixed once 1 s of samples has gone by.
 kt_record 75 rec0.csv
-imuctl -s "$KT_SOCK" -j bias > bias0.json || kt_fail "imuctl bias failed: $(cat bias0.json)"
-b0=$(kt_bias_of bias0.json)
-[ -n "$b0" ] || kt_fail "no bias before the replug: $(cat bias0.json)"
-echo "$b0" | awk '{ exit !($1 != 0 || $2 != 0 || $3 != 0) }' || kt_fail "the static bias is still 0 after 75 samples"
+kt_static_bias bias0.json
+b0=$KT_BIAS
 kt_log "bias before the replug: $b0 deg/s"
 
 # 1. Unplug and plug in again while imud keeps the device.
@@ -60,10 +55,7 @@ back() { sed -n '/"state":"vanished"/,$p' events.log | grep -q '"event":"state".
 kt_until 15 back || { cat events.log imud.log; kt_fail "no DEVICE event 'running' within 15 s of the replug"; }
 grep '"class":"DEVICE"' events.log | sed 's/"stats":{[^}]*},//' | cut -c1-300
 kt_record 30 rec1.csv
-kt-check truth truth.csv rec1.csv --min 30 --by value > check1.txt
-rc=$?
-cat check1.txt
-[ $rc -eq 0 ] || kt_fail "after the replug: $(tail -n1 check1.txt)"
+kt_check rec1.csv "after the replug" --min 30 --by value
 imuctl -s "$KT_SOCK" -j bias > bias1.json
 b1=$(kt_bias_of bias1.json)
 kt_same_bias "$b0" "$b1" || kt_fail "bias after the replug $b1 differs from $b0 before"
@@ -90,8 +82,7 @@ imuctl -s "$KT_SOCK" -j bias > bias2.json
 b2=$(kt_bias_of bias2.json)
 kt_log "bias after remove + add: $b2 deg/s"
 kt_same_bias "$b0" "$b2" || kt_fail "bias after remove + add $b2 differs from the saved $b0"
-kt-check truth truth.csv rec2.csv --min 20 --by value > check2.txt || kt_fail "after remove + add: $(tail -n1 check2.txt)"
-cat check2.txt
+kt_check rec2.csv "after remove + add" --min 20 --by value
 
 # 3. The same hub through the IIO backend (hid-sensor-hub loaded before the plug, as udev's
 # module autoloading does on a real system): imud must find the group again after the replug.
@@ -128,5 +119,4 @@ fi
 # reading. Half a second later the reports are paced again: check from there.
 kt_record 25 rec4-settle.csv
 kt_record 20 rec4.csv
-kt-check truth truth.csv rec4.csv --min 20 --by value > check4.txt || kt_fail "iio, after the replug: $(tail -n1 check4.txt)"
-cat check4.txt
+kt_check rec4.csv "iio, after the replug" --min 20 --by value

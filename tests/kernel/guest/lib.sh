@@ -185,6 +185,39 @@ kt_hid_sensor_gadget() {
     ln -s "$f" "$KT_GADGET/configs/c.1/" || kt_fail "cannot link hid.usb0 into the configuration"
 }
 
+# kt_unload_hid_sensor_hub: takes hid-sensor-hub and its IIO drivers out (an earlier case may
+# have loaded them), so that hid-generic, not IIO, gets the hub.
+kt_unload_hid_sensor_hub() {
+    local m
+    for m in hid_sensor_accel_3d hid_sensor_gyro_3d hid_sensor_magn_3d hid_sensor_trigger \
+             hid_sensor_iio_common hid_sensor_hub; do
+        [ -d "/sys/module/$m" ] && { rmmod "$m" || kt_fail "cannot unload $m (the hub would be IIO)"; }
+    done
+    return 0
+}
+
+# kt_check REC WHAT KT-CHECK-ARGS...: compares the recorded REC with the player's truth.csv
+# (kt-check truth), prints the verdict (kept in REC.check) and fails the case with WHAT and the
+# verdict's last line when the samples are not the played ones.
+kt_check() {
+    local rec=$1 what=$2 rc
+    shift 2
+    kt-check truth "$KT_DIR/truth.csv" "$rec" "$@" > "$rec.check"
+    rc=$?
+    cat "$rec.check"
+    [ $rc -eq 0 ] || kt_fail "${what:+$what: }$(tail -n1 "$rec.check")"
+}
+
+# kt_static_bias FILE: asks imud for the bias (into FILE) and sets KT_BIAS to it as "x y z" deg/s
+# (a variable, not output: kt_fail in a $(...) would end only the subshell); fails the case when
+# there is none or it is still 0 (the static method has not fixed it yet).
+kt_static_bias() {
+    imuctl -s "$KT_SOCK" -j bias > "$1" || kt_fail "imuctl bias failed: $(cat "$1")"
+    KT_BIAS=$(kt_bias_of "$1")
+    [ -n "$KT_BIAS" ] || kt_fail "no bias: $(cat "$1")"
+    echo "$KT_BIAS" | awk '{ exit !($1 != 0 || $2 != 0 || $3 != 0) }' || kt_fail "the static bias is still 0"
+}
+
 # kt_bias_of FILE: "x y z" of the first BIAS object in FILE (deg/s).
 kt_bias_of() {
     sed -n 's/.*"class":"BIAS".*"gyro_x":\([^,]*\),"gyro_y":\([^,]*\),"gyro_z":\([^,}]*\).*/\1 \2 \3/p' "$1" | head -n1
