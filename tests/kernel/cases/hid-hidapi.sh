@@ -19,9 +19,7 @@ node=$(cat node.txt)
 kt_log "gadget bound; host side $node, gadget side /dev/hidg0"
 [ -e /dev/hidg0 ] || kt_fail "no /dev/hidg0"
 
-kt_bg player.log kt-hid-gadget play /dev/hidg0 --truth truth.csv --period-ms 20 \
-    --features features.log --ready player.ready
-kt_wait 10 -e player.ready || { cat player.log; kt_fail "player did not start: $(tail -n1 player.log)"; }
+kt_hid_player 20
 
 kt_start_imud "hid:1209:0001:KT-HID-0001?rate=50"
 kt_wait_running 20

@@ -23,9 +23,7 @@ kt_usb_node hidraw 1209 0001 > node.txt && kt_fail "hid-sensor-hub bound, yet th
 
 # 40 ms between report bursts: the IIO backend pairs accel and gyro by nearest timestamp, and
 # under TCG on a loaded host the dummy_hcd delivery of one burst jitters by up to ~10 ms.
-kt_bg player.log kt-hid-gadget play /dev/hidg0 --truth truth.csv --period-ms 40 \
-    --features features.log --ready player.ready
-kt_wait 10 -e player.ready || { cat player.log; kt_fail "player did not start: $(tail -n1 player.log)"; }
+kt_hid_player 40
 
 kt_start_imud "iio:accel_3d"
 kt_wait_running 20

@@ -45,8 +45,7 @@ kt_gadget_bind
 kt_log "plugged in"
 kt_wait 10 -e /dev/hidg0 || kt_fail "no /dev/hidg0 after binding"
 # 40 ms between report bursts, as in hid-iio (nearest-time pairing under TCG jitter).
-kt_bg player.log kt-hid-gadget play /dev/hidg0 --truth truth.csv --period-ms 40 --ready player.ready
-kt_wait 10 -e player.ready || { cat player.log; kt_fail "player did not start: $(tail -n1 player.log)"; }
+kt_hid_player 40
 want_uri="hid:1209:0001:KT-HID-0001"
 added() { grep -c '"event":"add"' events.log; }
 kt_until 15 grep -qF "\"uri\":\"$want_uri\"" events.log ||

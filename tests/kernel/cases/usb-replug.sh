@@ -20,8 +20,7 @@ kt_gadget_bind
 kt_until 10 kt_usb_node hidraw 1209 0001 > node.txt || kt_fail "no hidraw node for 1209:0001 within 10 s of binding"
 # 40 ms between report bursts: the IIO backend pairs accel and gyro by nearest timestamp, and
 # under TCG on a loaded host the dummy_hcd delivery of one burst jitters by up to ~10 ms.
-kt_bg player.log kt-hid-gadget play /dev/hidg0 --truth truth.csv --period-ms 40 --ready player.ready
-kt_wait 10 -e player.ready || { cat player.log; kt_fail "player did not start: $(tail -n1 player.log)"; }
+kt_hid_player 40
 
 uri="hid:1209:0001?rate=50&reconnect=0.2"
 mkdir -p state

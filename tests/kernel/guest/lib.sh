@@ -185,6 +185,16 @@ kt_hid_sensor_gadget() {
     ln -s "$f" "$KT_GADGET/configs/c.1/" || kt_fail "cannot link hid.usb0 into the configuration"
 }
 
+# kt_hid_player PERIOD_MS: plays the shared trajectory on /dev/hidg0 (kt-hid-gadget play: a
+# report burst every PERIOD_MS, truth.csv the values sent, features.log what the host set) in
+# the background until the case ends; returns once it is writing.
+kt_hid_player() {
+    kt_bg "$KT_DIR/player.log" kt-hid-gadget play /dev/hidg0 --truth "$KT_DIR/truth.csv" \
+        --period-ms "$1" --features "$KT_DIR/features.log" --ready "$KT_DIR/player.ready"
+    kt_wait 10 -e "$KT_DIR/player.ready" ||
+        { cat "$KT_DIR/player.log"; kt_fail "player did not start: $(tail -n1 "$KT_DIR/player.log")"; }
+}
+
 # kt_unload_hid_sensor_hub: takes hid-sensor-hub and its IIO drivers out (an earlier case may
 # have loaded them), so that hid-generic, not IIO, gets the hub.
 kt_unload_hid_sensor_hub() {
