@@ -170,11 +170,18 @@ TEST(UsbAutoAdd, GivesUpOnAnOpenThatKeepsFailing) {
     r.failures_left = 1 << 20;
     UsbAutoAdd a({}, r.actions(), t.root(), kFast);
     a.post(event(true, 0x1d6b, 0x0104, "1-1"));
-    std::this_thread::sleep_for(kFast.give_up + 200ms);
-    const int calls = r.add_calls.load();
-    EXPECT_GT(calls, 1);
-    std::this_thread::sleep_for(100ms);
-    EXPECT_EQ(r.add_calls.load(), calls);  // stopped trying
+    // Retries come every poll (10 ms); 300 ms without one means it gave up. Not a timing check:
+    // a slow machine only makes this wait longer.
+    int calls = -1;
+    ASSERT_TRUE(eventually([&] {
+        const int before = r.add_calls.load();
+        std::this_thread::sleep_for(300ms);
+        calls = r.add_calls.load();
+        return calls == before && calls > 0;
+    }, 10000ms));
+    EXPECT_GT(calls, 1);  // it did retry before giving up
+    std::this_thread::sleep_for(300ms);
+    EXPECT_EQ(r.add_calls.load(), calls);  // and stays stopped
     EXPECT_TRUE(a.opened().empty());
 }
 
