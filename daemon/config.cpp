@@ -94,10 +94,11 @@ Config parse_config(const std::string& text, const std::string& source) {
            << e.description();
         throw ConfigError(os.str());
     }
-    check_keys(source, root, "",
-               {"socket", "state_dir", "group", "user", "save_interval_s", "queue_capacity",
-                "client_buffer_kib", "max_clients", "max_clients_per_uid",
-                "first_request_timeout_s", "estimator", "device", "usb", "nmea", "mqtt", "gpsd"});
+    check_keys(
+        source, root, "",
+        {"socket", "state_dir", "group", "user", "save_interval_s", "queue_capacity",
+         "client_buffer_kib", "max_clients", "max_clients_per_uid", "first_request_timeout_s",
+         "estimator", "device", "usb", "nmea", "mqtt", "gpsd", "position"});
     Config c;
     if (auto* n = root.get("socket")) c.socket_path = get_string(source, *n, "socket");
     if (auto* n = root.get("state_dir")) c.state_dir = get_string(source, *n, "state_dir");
@@ -126,6 +127,7 @@ Config parse_config(const std::string& text, const std::string& source) {
     if (auto* n = root.get("nmea")) c.nmea = parse_nmea_config(source, *n);
     if (auto* n = root.get("mqtt")) c.mqtt = parse_mqtt_config(source, *n);
     if (auto* n = root.get("gpsd")) c.gpsd = parse_gpsd_config(source, *n);
+    if (auto* n = root.get("position")) c.position = parse_position_config(source, *n);
     if (auto* n = root.get("device")) {
         const toml::array* arr = n->as_array();
         if (!arr) fail(source, *n, "device", "expected an array of tables: [[device]]");
@@ -134,7 +136,7 @@ Config parse_config(const std::string& text, const std::string& source) {
             std::string key = "device[" + std::to_string(i) + "]";
             const toml::table* dt = dn.as_table();
             if (!dt) fail(source, dn, key, "expected a table");
-            check_keys(source, *dt, key + ".", {"uri", "name", "estimator"});
+            check_keys(source, *dt, key + ".", {"uri", "name", "estimator", "declination"});
             DeviceConfig d;
             const toml::node* u = dt->get("uri");
             if (!u) fail(source, dn, key, "missing 'uri'");
@@ -142,6 +144,8 @@ Config parse_config(const std::string& text, const std::string& source) {
             if (auto* nm = dt->get("name")) d.name = get_string(source, *nm, key + ".name");
             if (auto* e = dt->get("estimator"))
                 d.estimator = parse_estimator(source, *e, key + ".estimator");
+            if (auto* dc = dt->get("declination"))
+                d.declination_deg = get_number(source, *dc, key + ".declination", -180, 180);
             c.devices.push_back(std::move(d));
         }
     }

@@ -1,6 +1,7 @@
 // imud's configuration: /etc/imud/imud.conf (TOML) merged with the command line.
 #pragma once
 
+#include <cmath>
 #include <cstddef>
 #include <map>
 #include <optional>
@@ -11,6 +12,7 @@
 #include "daemon/gpsd_config.hpp"
 #include "daemon/mqtt_config.hpp"
 #include "daemon/nmea_config.hpp"
+#include "daemon/position_config.hpp"
 #include "devices/usb/usb_scan.hpp"
 
 namespace imud {
@@ -25,7 +27,8 @@ struct DeviceConfig {
     std::string uri;
     std::string name;  ///< "" = derived from the URI
     std::map<std::string, std::string>
-        estimator;  ///< parameter overrides, by est::param_table() name
+        estimator;                 ///< parameter overrides, by est::param_table() name
+    double declination_deg = NAN;  ///< set by hand (east positive); NaN = from [position]
 };
 
 /// The [usb] table: which USB devices are IMUs beyond the built-in ones, and whether imud
@@ -50,9 +53,10 @@ struct Config {
     std::map<std::string, std::string> estimator;  ///< defaults for every device
     std::vector<DeviceConfig> devices;
     UsbConfig usb;
-    NmeaConfig nmea;  ///< [nmea]: NMEA 0183 over UDP and TCP
-    MqttConfig mqtt;  ///< [mqtt]: publishing to a broker
-    GpsdConfig gpsd;  ///< [gpsd]: the gpsd-compatible listener
+    NmeaConfig nmea;          ///< [nmea]: NMEA 0183 over UDP and TCP
+    MqttConfig mqtt;          ///< [mqtt]: publishing to a broker
+    GpsdConfig gpsd;          ///< [gpsd]: the gpsd-compatible listener
+    PositionConfig position;  ///< [position]: for the declination (true headings)
 };
 
 /// Parses TOML text; `source` names the file in errors. Unknown keys are errors (typos).

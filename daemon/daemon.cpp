@@ -17,6 +17,7 @@
 #include "daemon/device_json.hpp"
 #include "daemon/device_manager.hpp"
 #include "daemon/device_opener.hpp"
+#include "daemon/gpsd_position.hpp"
 #include "daemon/log.hpp"
 #include "daemon/outputs.hpp"
 #include "daemon/privileges.hpp"
@@ -187,6 +188,21 @@ Clock::duration save_interval(const Config& cfg) {
         std::chrono::duration<double>(cfg.save_interval_s));
 }
 
+// [position]: a fixed place gives the declination now, gpsd gives it with its first fix. A
+// date or height outside the World Magnetic Model's range leaves headings magnetic.
+std::unique_ptr<GpsdPosition> start_position(const PositionConfig& p, Declination& dec) {
+    if (!p.gpsd.empty()) return std::make_unique<GpsdPosition>(p.gpsd, dec);
+    if (p.fixed()) {
+        try {
+            dec.set_position({p.lat_deg, p.lon_deg, p.height_m}, unix_time_now());
+            log::info("position: " + dec.describe());
+        } catch (const std::invalid_argument& e) {
+            log::warn(std::string("position: no declination, headings stay magnetic: ") + e.what());
+        }
+    }
+    return nullptr;
+}
+
 // The estimator thread: runs the queued samples through the devices' estimators and publishes
 // to the socket's clients and to the other outputs.
 std::thread start_estimator(SampleQueue& queue, DeviceManager& devices, ipc::Server& server,
@@ -231,6 +247,8 @@ void reload(const CommandLine& cl, Running& run, DeviceManager& devices) {
             log::warn("[mqtt] changes need a restart; keeping the running MQTT output");
         if (!(fresh.gpsd == run.cfg.gpsd))
             log::warn("[gpsd] changes need a restart; keeping the running gpsd listener");
+        if (!(fresh.position == run.cfg.position))
+            log::warn("[position] changes need a restart; keeping the running position");
         Config before = run.cfg;
         {
             std::lock_guard lock(run.mu);
@@ -315,6 +333,9 @@ int run_daemon(const CommandLine& cl) {
     }
     srv_ptr = server.get();
 
+    Declination declination;
+    devices.set_declination(&declination);
+    std::unique_ptr<GpsdPosition> gpsd_position = start_position(cfg.position, declination);
     apply_devices(devices, Config{}, cfg);
     try {
         if (store) give_directory_to(cfg.user, store->dir());
@@ -340,7 +361,8 @@ int run_daemon(const CommandLine& cl) {
 
     systemd::notify_stopping();
     log::info("stopping");
-    usb_hotplug.reset();   // no more opens from USB events
+    usb_hotplug.reset();  // no more opens from USB events
+    gpsd_position.reset();
     opener.stop();         // nor from ?ADD (an open in progress completes first)
     devices.remove_all();  // stops the device threads and saves every estimator state
     running = false;

@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "daemon/heading_reference.hpp"
 #include "devices/registry.hpp"
 #include "devices/uri.hpp"
 
@@ -24,8 +25,7 @@ struct DeviceManager::Slot {
     double dt_avg_s = 0;  // smoothed sample interval, for the measured rate
     std::int64_t last_t_ns = 0;
     bool have_last = false;
-    std::int64_t last_mag_t_ns = 0;  // the last sample with a magnetometer reading
-    bool have_mag = false;
+    HeadingReference heading_ref{true};
     bool restored = false;
     std::uint64_t samples = 0, dropped = 0, rejected = 0;
     std::optional<ipc::SampleReport> latest;
@@ -35,10 +35,6 @@ struct DeviceManager::Slot {
 };
 
 namespace {
-
-// A heading is magnetically referenced while readings keep coming: the slowest magnetometers
-// imud reads run at 10 Hz, so 2 s is many missed readings, not jitter.
-constexpr std::int64_t kMagFreshNs = 2'000'000'000;
 
 std::string number_text(double v) {
     char buf[64];
@@ -179,6 +175,7 @@ void DeviceManager::open_slot(Slot& slot, bool rate_given, std::uint32_t id) {
     slot.device->start(ctx);
     // Some backends learn their rate only when open (replay reads it from the file).
     slot.info = slot.device->info();
+    slot.heading_ref = HeadingReference(slot.info.has_mag);
     slot.rate_hz = slot.info.rate_hz;
     if (!rate_given && slot.info.rate_hz > 0) slot.params.rate_hz = slot.info.rate_hz;
     slot.estimator = est::Estimator(slot.params);
@@ -362,10 +359,7 @@ void DeviceManager::process_locked(
     in.temp_c = smp.temp_c;
     est::Output out = s.estimator.update(in);
     ++s.samples;
-    if (in.has_mag && !out.rejected) {
-        s.last_mag_t_ns = smp.t_ns;
-        s.have_mag = true;
-    }
+    s.heading_ref.observe(smp.t_ns, in.has_mag && !out.rejected && !out.mag_disturbed);
     // Measured rate: the interval smoothed over about a second (gaps of a vanish skipped).
     if (in.dt > 0 && in.dt < 5)
         s.dt_avg_s =
@@ -375,6 +369,12 @@ void DeviceManager::process_locked(
     // WATCH rate decimation needs a rate: the nominal one, else the measured one.
     if (publish) publish(r, s.rate_hz > 0 ? s.rate_hz : (s.dt_avg_s > 0 ? 1.0 / s.dt_avg_s : 0.0));
     s.latest = std::move(r);
+}
+
+// The device's own declination (imud.conf) before the one of imud's position.
+double DeviceManager::declination_of(const Slot& s) const {
+    if (std::isfinite(s.config.declination_deg)) return s.config.declination_deg * est::kDegToRad;
+    return declination_ ? declination_->radians() : std::nan("");
 }
 
 ipc::SampleReport DeviceManager::report_of(const Slot& s, const Sample& smp, const est::Input& in,
@@ -398,9 +398,7 @@ ipc::SampleReport DeviceManager::report_of(const Slot& s, const Sample& smp, con
     r.heading = out.heading;
     r.stationary = out.stationary;
     r.mag_disturbed = out.mag_disturbed;
-    // Referenced: a magnetometer reading within kMagFreshNs that the estimator trusts.
-    r.heading_referenced =
-        s.have_mag && smp.t_ns - s.last_mag_t_ns <= kMagFreshNs && !out.mag_disturbed;
+    s.heading_ref.label(r, declination_of(s));
     r.method = est::method_name(s.params.method);
     return r;
 }

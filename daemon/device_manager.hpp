@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "daemon/config.hpp"
+#include "daemon/declination.hpp"
 #include "daemon/device_json.hpp"
 #include "daemon/state_store.hpp"
 #include "devices/device.hpp"
@@ -54,6 +55,9 @@ public:
                    const std::function<void(const ipc::SampleReport&, double rate)>& publish);
     /// Latest estimate per device (POLL, BIAS); only devices that produced one.
     std::vector<ipc::SampleReport> latest(const std::string& name) const;
+    /// Where devices without their own `declination` get one (true headings); set before the
+    /// first add. Null: none (magnetic headings).
+    void set_declination(const Declination* d) { declination_ = d; }
 
     /// Controls: the device's own plus the estimator's parameters.
     std::vector<std::pair<ControlInfo, ControlValue>> controls(const std::string& name) const;
@@ -74,8 +78,9 @@ private:
     void park_locked(Slot& s, const Sample& smp);
     void process_locked(Slot& s, const Sample& smp,
                         const std::function<void(const ipc::SampleReport&, double)>& publish);
-    static ipc::SampleReport report_of(const Slot& s, const Sample& smp, const est::Input& in,
-                                       const est::Output& out);
+    double declination_of(const Slot& s) const;
+    ipc::SampleReport report_of(const Slot& s, const Sample& smp, const est::Input& in,
+                                const est::Output& out);
     DeviceView view_locked(const Slot& s) const;
     void drain_status_locked();
     std::string unique_name(const std::string& wanted) const;
@@ -84,6 +89,7 @@ private:
     StateStore* store_;
     std::function<void(const std::string&)> events_;
     mutable std::mutex mu_;
+    const Declination* declination_ = nullptr;
     std::vector<std::unique_ptr<Slot>> slots_;  // index = slot id; removed slots stay null
 
     std::mutex status_mu_;  // device threads report here, never under mu_

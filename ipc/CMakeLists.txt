@@ -16,7 +16,9 @@ add_library(imud_ipc STATIC
   messages.cpp
   imud_dialect.cpp
   tcp_listen.cpp
+  tcp_connect.cpp
   gpsd/gpsd_dialect.cpp
+  gpsd/tpv.cpp
   watch.cpp
   server.cpp
   client.cpp

@@ -115,11 +115,21 @@ double heading_deg(double heading_rad) {
 
 void append_att(std::string& out, const SampleReport& r) {
     append_head(out, "ATT", r);
-    const double h = std::isfinite(r.heading) ? heading_deg(r.heading) : r.heading;
+    // A heading never referenced is not a heading: with `none`, heading and yaw are left out.
+    const bool has_heading = r.heading_ref != HeadingRef::none && std::isfinite(r.heading);
+    const double h = has_heading ? heading_deg(r.heading) : std::nan("");
     append_num_field(out, "heading", h);
     append_num_field(out, "pitch", r.pitch * kDeg);
     append_num_field(out, "roll", r.roll * kDeg);
     append_num_field(out, "yaw", h);
+    append_key(out, "heading_ref");
+    out += '"';
+    out += heading_ref_name(r.heading_ref);
+    out += '"';
+    if (has_heading && std::isfinite(r.mag_heading))
+        append_num_field(out, "mag_heading", heading_deg(r.mag_heading));
+    append_num_field(out, "declination", r.declination * kDeg);
+    append_num_field(out, "heading_age_s", r.heading_age_s);
     const bool quat_ok = std::isfinite(r.quat[0]) && std::isfinite(r.quat[1]) &&
                          std::isfinite(r.quat[2]) && std::isfinite(r.quat[3]);
     if (quat_ok) {  // all four or nothing: a partial quaternion is meaningless
@@ -151,6 +161,16 @@ void append_bias(std::string& out, const SampleReport& r) {
 }
 
 }  // namespace
+
+const char* heading_ref_name(HeadingRef h) {
+    switch (h) {
+        case HeadingRef::none: return "none";
+        case HeadingRef::gyro: return "gyro";
+        case HeadingRef::magnetic: return "magnetic";
+        case HeadingRef::true_north: return "true";
+    }
+    return "none";
+}
 
 const char* stream_name(Stream s) {
     switch (s) {

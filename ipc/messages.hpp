@@ -21,6 +21,13 @@ namespace imud::ipc {
 inline constexpr int kProtoMajor = 1;
 inline constexpr int kProtoMinor = 0;
 
+/// Where a heading comes from (ATT `heading_ref`): `true_north` a referenced magnetic heading
+/// plus a known declination, `magnetic` a referenced one without, `gyro` dead reckoning (no
+/// magnetometer, or its field stale or rejected as disturbed), `none` never referenced.
+enum class HeadingRef : std::uint8_t { none, gyro, magnetic, true_north };
+/// "none", "gyro", "magnetic", "true" (the protocol's spelling).
+const char* heading_ref_name(HeadingRef h);
+
 /// What the daemon knows about one estimated sample. SI units inside; encode() converts to the
 /// protocol's units (deg/s, deg) at this edge.
 struct SampleReport {
@@ -34,12 +41,20 @@ struct SampleReport {
     std::array<double, 3> gyro_corrected{}, bias{};  ///< [rad/s]
     double bias_sigma = 0;                           ///< [rad/s], 1 sigma of the bias estimate
     std::array<double, 4> quat{1, 0, 0, 0};          ///< w,x,y,z, sensor→ENU
-    double roll = 0, pitch = 0, heading = 0;         ///< [rad]
+    double roll = 0, pitch = 0;                      ///< [rad]
+    /// [rad], clockwise from north: true north when heading_ref is true_north (or gyro after a
+    /// true reference), else magnetic; quat is turned the same way. Not sent with `none`.
+    double heading = 0;
+    HeadingRef heading_ref = HeadingRef::none;
+    double mag_heading = NAN;    ///< [rad] magnetic heading; NaN until first referenced
+    double declination = NAN;    ///< [rad] east positive; NaN = unknown
+    double heading_age_s = NAN;  ///< [s] since the heading was last referenced (with gyro)
     bool stationary = false, mag_disturbed = false;
-    /// The heading is referenced to magnetic north (fresh, trusted magnetometer readings); when
-    /// false it is dead reckoning or never referenced, and outputs that promise a referenced
-    /// heading (NMEA HDM/HDG, gpsd's) leave it out.
-    bool heading_referenced = false;
+    /// Referenced now (fresh, trusted magnetometer readings): outputs that promise a referenced
+    /// heading (NMEA HDM/HDG/HDT, gpsd's) send one only then.
+    bool heading_referenced() const {
+        return heading_ref == HeadingRef::magnetic || heading_ref == HeadingRef::true_north;
+    }
     std::string method;  ///< bias method name ("" = not sent)
 };
 

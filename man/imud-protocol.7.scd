@@ -499,10 +499,10 @@ The estimated attitude, one per sample.
 :  ns
 :  as in *IMU*
 |  heading
-:  Yes\*
+:  No
 :  number
 :  deg
-:  in [0, 360), clockwise from north of the East-North-Up frame (magnetic north when the magnetometer is used)
+:  in [0, 360), clockwise from north: true north when *heading_ref* is "true" (and "gyro" after a true reference), else magnetic north; left out with "none"
 |  pitch
 :  Yes\*
 :  number
@@ -514,15 +514,35 @@ The estimated attitude, one per sample.
 :  deg
 :  roll
 |  yaw
-:  Yes\*
+:  No
 :  number
 :  deg
-:  equal to heading (gpsd's ATT has both)
+:  equal to heading (gpsd's ATT has both); left out with it
+|  heading_ref
+:  Yes
+:  string
+:  -
+:  "true" (referenced by the magnetometer, declination known: heading = mag_heading + declination), "magnetic" (referenced, no declination), "gyro" (dead reckoning: no magnetometer, from the start; or no trusted reading for 2 s), "none" (not referenced yet: no heading)
+|  mag_heading
+:  No
+:  number
+:  deg
+:  the magnetic heading; with *heading* once the magnetometer has referenced it
+|  declination
+:  No
+:  number
+:  deg
+:  the declination used, east positive, when known ([position] in *imud.conf*(5), gpsd's fix, or the device's own)
+|  heading_age_s
+:  No
+:  number
+:  s
+:  with "gyro" after a reference: time since a trusted magnetometer reading last corrected the heading
 |  quat
 :  Yes\*
 :  object
 :  -
-:  {"w": W, "x": X, "y": Y, "z": Z}: unit quaternion rotating sensor-frame vectors into ENU; all four or none
+:  {"w": W, "x": X, "y": Y, "z": Z}: unit quaternion rotating sensor-frame vectors into ENU (true-north ENU when the heading is); all four or none
 |  stationary
 :  Yes
 :  boolean
@@ -537,7 +557,8 @@ The estimated attitude, one per sample.
 ```
 {"class":"ATT","device":"sim0","seq":1234,"t_ns":81234567890,
  "heading":123.4,
- "pitch":1.25,"roll":-0.5,"yaw":123.4,"quat":{"w":0.4794,"x":0.0012,
+ "pitch":1.25,"roll":-0.5,"yaw":123.4,"heading_ref":"true",
+ "mag_heading":118.2,"declination":5.2,"quat":{"w":0.4794,"x":0.0012,
  "y":-0.0101,
  "z":-0.8775},"stationary":false,"mag_disturbed":false}
 ```

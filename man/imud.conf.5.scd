@@ -112,6 +112,11 @@ Each *[[device]]* table opens one device at start.
 	numbered from 0 (*sim0*, *sim1*, ...). A name already taken gets "#2",
 	"#3", ... appended (a name ending in 0 counts up instead).
 
+*declination* = _number_
+	This device's magnetic declination in degrees, east positive, in
+	[-180, 180], set by hand: its headings become true ones (ATT
+	*heading_ref* "true"). It overrides the one *[position]* gives.
+
 *[device.estimator]*
 	Estimator parameters for this device only. They override the top-level
 	*[estimator]* table and *--param*. The table belongs to the *[[device]]*
@@ -145,6 +150,41 @@ ids = ["1209:0001", "054c:0ce6"]
 	and, with *hotplug*, opened when their HID reports can be read. A
 	malformed entry is an error at start, with its line.
 
+# THE [position] TABLE
+
+Where imud is, for the magnetic declination (World Magnetic Model 2025, built
+in) that turns magnetic headings into true ones: ATT's *heading* is then from
+true north (*heading_ref* "true", with *mag_heading* and *declination*),
+NMEA sends HDT, and the gpsd listener sends gpsd's *heading*. Without it (and
+without a device's own *declination*) headings stay magnetic.
+
+```
+[position]
+lat = 52.52        # or: gpsd = "127.0.0.1:2947"
+lon = 13.405
+height_m = 40
+```
+
+*lat*, *lon* = _number_
+	Geodetic latitude in [-90, 90] (north positive) and longitude in
+	[-180, 360] (east positive), WGS-84; both or neither.
+
+*height_m* = _number_
+	Height above the WGS-84 ellipsoid in metres. Default: 0 (it changes
+	the declination by hundredths of a degree at most).
+
+*gpsd* = _string_
+	Instead of *lat*/*lon*: read the position from a running gpsd at
+	_HOST_:_PORT_ (its TPV objects, 2D or 3D fixes; *altHAE* as the
+	height). imud connects at start and again every 5 s while gpsd is away;
+	until the first fix headings are magnetic, and the last declination
+	stays while gpsd is gone. The first fix, and every change of the
+	declination by 0.1° or more, is logged.
+
+The declination is computed when the position is set (for today's date; the
+model is valid 2025.0 to 2030.0: outside that, or above 850 km, imud warns and
+headings stay magnetic). Changing *[position]* needs a restart.
+
 # THE [gpsd] TABLE
 
 A listener that speaks gpsd's protocol (*gpsd_json*(5), as gpsd 3.22 and its
@@ -163,9 +203,10 @@ rate = 10
 	read-only listener: VERSION (proto_major 3) on connect, *?WATCH* (gpsd's
 	flags accepted and echoed), *?DEVICES*, *?POLL*; *?SET*, *?ADD* and the
 	other privileged requests are refused. It streams ATT objects with
-	gpsd's names and units; *heading* (from true north) is left out until
-	imud knows the declination, and the magnetic heading goes as *mheading*
-	while the magnetometer references it. A malformed address is an error
+	gpsd's names and units; *heading* (from true north) only while the
+	magnetometer references the heading and imud knows the declination
+	(*[position]*, or the device's *declination*), and the magnetic heading
+	as *mheading* while the magnetometer references it. A malformed address is an error
 	with its line; an address in use stops the start. *--gpsd-listen*
 	(*imud*(8)) adds more.
 
@@ -213,8 +254,9 @@ rate = 10
 *sentences* = _array of strings_
 	Which of HDG, HDM, HDT, ROT, XDR to send. Default: all. HDG, HDM and HDT
 	only while the magnetometer references the heading (never a held or
-	guessed heading); HDT (true heading) only once imud knows the magnetic
-	declination, which it does not yet. ROT is deg/min, positive turning to
+	guessed heading); HDT (true heading) and HDG's variation only once imud
+	knows the magnetic declination (*[position]*, or the device's
+	*declination*). ROT is deg/min, positive turning to
 	starboard; XDR gives pitch (PTCH, bow up positive) and roll (ROLL,
 	starboard down positive) in degrees, taking the sensor's +y axis as the
 	bow.
@@ -580,6 +622,8 @@ follows:
 - *socket*, *state_dir*, *group*, *user*, *queue_capacity*,
   *client_buffer_kib*, *max_clients*, *max_clients_per_uid* and
   *first_request_timeout_s* need a restart (imud warns when *socket* changed).
+- *[position]*, *[gpsd]* and *[nmea]* need a restart; imud warns that it keeps
+  the running ones.
 - *[mqtt]* needs a restart; imud warns that it keeps the running MQTT output,
   which goes on publishing.
 

@@ -91,9 +91,10 @@ nlohmann::ordered_json att_object(const SampleReport& r, std::int64_t realtime_n
     j["class"] = "ATT";
     j["device"] = r.device;
     j["time"] = iso8601_utc(realtime_ns);
-    // gpsd's heading is from true north: imud knows no declination yet, so it sends the
-    // magnetic heading as mheading (gpsd 3.23's name), and only while it is referenced.
-    if (r.heading_referenced) j["mag_st"] = "N";
+    // gpsd's heading is from true north: sent only while referenced with a known declination;
+    // the magnetic one goes as mheading (gpsd 3.23's name) whenever it is referenced.
+    if (r.heading_ref == HeadingRef::true_north) j["heading"] = deg(r.heading);
+    if (r.heading_referenced()) j["mag_st"] = "N";
     j["pitch"] = deg(r.pitch);
     j["roll"] = deg(r.roll);
     if (r.has_mag) {
@@ -110,7 +111,7 @@ nlohmann::ordered_json att_object(const SampleReport& r, std::int64_t realtime_n
     j["gyro_y"] = deg(r.gyro_corrected[1]);
     if (r.has_temp && std::isfinite(r.temp_c)) j["temp"] = round_to(r.temp_c, 100);
     j["gyro_z"] = deg(r.gyro_corrected[2]);
-    if (r.heading_referenced) j["mheading"] = deg(r.heading);
+    if (r.heading_referenced()) j["mheading"] = deg(r.mag_heading);
     return j;
 }
 

@@ -156,7 +156,11 @@ std::vector<Message> ha_discovery(const HaDevice& d, std::string_view topic_pref
                        c.dump()});
     };
     if (with_att) {
-        add("heading", "Heading", "att", "{{ value_json.heading }}", "°");
+        // No heading until the magnetometer has referenced it: "None" makes Home Assistant show
+        // "unknown" instead of the template error an undefined value gives.
+        add("heading", "Heading", "att",
+            "{{ value_json.heading if value_json.heading is defined else None }}", "°");
+        add("heading_ref", "Heading reference", "att", "{{ value_json.heading_ref }}", nullptr);
         add("pitch", "Pitch", "att", "{{ value_json.pitch }}", "°");
         add("roll", "Roll", "att", "{{ value_json.roll }}", "°");
     }

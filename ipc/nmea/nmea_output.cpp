@@ -141,11 +141,13 @@ void NmeaOutput::publish(const SampleReport& r, double device_rate_hz) {
     last_sent_ns_ = r.t_ns;
 
     Report rep;
-    if (r.heading_referenced)
-        rep.heading_mag_deg = r.heading * kNmeaRadToDeg;
+    if (r.heading_referenced())
+        rep.heading_mag_deg = r.mag_heading * kNmeaRadToDeg;
     else if (opts_.kinds & (kind_bit(Kind::hdg) | kind_bit(Kind::hdm) | kind_bit(Kind::hdt)))
         ++heading_omitted_;
-    rep.declination_deg = opts_.declination_deg;
+    // The daemon's declination (imud.conf [position] or the device's own) before the option's.
+    rep.declination_deg =
+        std::isfinite(r.declination) ? r.declination * kNmeaRadToDeg : opts_.declination_deg;
     const Tilt t = tilt_from_quat(r.quat);
     rep.pitch_deg = t.pitch * kNmeaRadToDeg;
     rep.roll_deg = t.roll * kNmeaRadToDeg;

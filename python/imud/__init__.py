@@ -7,7 +7,7 @@
         print(c.bias())                      # the BIAS object of the only device
         for obj in c.watch(streams=("attitude",), rate=10):
             if obj["class"] == "ATT":
-                print(obj["heading"], obj["pitch"], obj["roll"])
+                print(obj.get("heading"), obj["heading_ref"], obj["pitch"], obj["roll"])
 
 Standard library only; Python 3.9 or newer.
 """

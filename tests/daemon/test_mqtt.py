@@ -318,11 +318,14 @@ class MqttTest(DaemonTest):
             self.assertEqual(c["device"]["name"], "sim0")
             self.assertEqual(c["availability_topic"], PREFIX + "/status")
             self.assertEqual((c["payload_available"], c["payload_not_available"]), ("online", "offline"))
-        self.assertEqual(sorted(objects), ["bias", "heading", "pitch", "roll", "state"])
+        self.assertEqual(sorted(objects), ["bias", "heading", "heading_ref", "pitch", "roll", "state"])
         for k in ("heading", "pitch", "roll"):
             self.assertEqual(objects[k]["unit_of_measurement"], "°")
             self.assertEqual(objects[k]["state_class"], "measurement")
-            self.assertEqual(objects[k]["value_template"], "{{ value_json.%s }}" % k)
+            want = "{{ value_json.%s }}" % k
+            if k == "heading":  # unknown (None) until the heading is referenced
+                want = "{{ value_json.heading if value_json.heading is defined else None }}"
+            self.assertEqual(objects[k]["value_template"], want)
         self.assertEqual(objects["bias"]["unit_of_measurement"], "°/s")
         # The state topics are the ones imud publishes on, with the fields the templates read.
         att = json.loads(s.wait(objects["heading"]["state_topic"])[-1][2])

@@ -9,6 +9,7 @@ endif()
 set(IMUD_FUZZ_TARGETS
     "request:imud_ipc"
     "gpsd_watch:imud_ipc"
+    "gpsd_tpv:imud_ipc"
     "uri:imud_devices"
     "config:imud_daemon"
     "log_csv:imud_devices"

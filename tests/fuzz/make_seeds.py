@@ -77,6 +77,16 @@ def gpsd_watch():
         put("gpsd_watch", line.encode("utf-8"))
 
 
+def gpsd_tpv():
+    clear("gpsd_tpv")
+    for line in ['{"class":"TPV","device":"udp://127.0.0.1:5000","mode":3,"time":"2026-12-21T17:00:00.000Z",'
+                 '"lat":48.1173,"lon":11.5167,"altHAE":592.3,"altMSL":545.4,"alt":545.4}',
+                 '{"class":"TPV","mode":2,"lat":-33.9,"lon":151.2}', '{"class":"TPV","mode":1}',
+                 '{"class":"TPV","mode":3,"lat":1e400,"lon":2}', '{"class":"SKY","satellites":[]}',
+                 '{"class":"VERSION","release":"3.22","proto_major":3,"proto_minor":14}']:
+        put("gpsd_tpv", line.encode("utf-8"))
+
+
 def uri():
     clear("uri")
     found = set()
@@ -185,7 +195,7 @@ def state_json():
 
 
 if __name__ == "__main__":
-    request(); gpsd_watch(); uri(); config(); log_csv(); serial(); hid(); iio(); state_json()
+    request(); gpsd_watch(); gpsd_tpv(); uri(); config(); log_csv(); serial(); hid(); iio(); state_json()
     for d in sorted(out_root.iterdir()):
         n = sum(1 for _ in d.iterdir())
         size = sum(f.stat().st_size for f in d.iterdir())

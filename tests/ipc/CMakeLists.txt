@@ -42,6 +42,6 @@ target_link_libraries(ipc_nmea_tests PRIVATE imud_ipc GTest::gtest_main)
 gtest_discover_tests(ipc_nmea_tests DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120)
 
 # The gpsd listener's dialect and the TCP listening sockets.
-add_executable(ipc_gpsd_tests gpsd_dialect_test.cpp)
+add_executable(ipc_gpsd_tests gpsd_dialect_test.cpp tpv_test.cpp)
 target_link_libraries(ipc_gpsd_tests PRIVATE imud_ipc GTest::gtest_main)
 gtest_discover_tests(ipc_gpsd_tests DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120)

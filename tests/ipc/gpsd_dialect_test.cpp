@@ -86,8 +86,8 @@ SampleReport sample(bool referenced) {
     r.mag = {20, 1, -40};
     r.pitch = 0.1;
     r.roll = -0.2;
-    r.heading = 1.5;
-    r.heading_referenced = referenced;
+    r.heading = r.mag_heading = 1.5;
+    r.heading_ref = referenced ? imud::ipc::HeadingRef::magnetic : imud::ipc::HeadingRef::none;
     return r;
 }
 
@@ -108,6 +108,25 @@ TEST(GpsdDialect, AttHasGpsdsNamesAndUnitsAndItsAdditionsLast) {
     EXPECT_EQ(j["mag_st"], "N");
     EXPECT_FALSE(j.contains("heading"));  // true north needs a declination
     EXPECT_EQ(gpsd::gpsd_line(j).substr(gpsd::gpsd_line(j).size() - 3), "}\r\n");
+}
+
+TEST(GpsdDialect, HeadingIsTrueNorthOnlyWithADeclination) {
+    SampleReport r = sample(true);
+    r.heading_ref = imud::ipc::HeadingRef::true_north;
+    r.declination = 0.2;
+    r.heading = 1.7;  // the daemon adds the declination to the magnetic 1.5
+    const auto j = gpsd::att_object(r, 0);
+    EXPECT_NEAR(j["heading"].get<double>(), 97.4028, 1e-4);
+    EXPECT_NEAR(j["mheading"].get<double>(), 85.9437, 1e-4);
+    // gpsd's order: heading right after time, before mag_st.
+    std::vector<std::string> keys;
+    for (const auto& [k, v] : j.items()) keys.push_back(k);
+    EXPECT_EQ(keys[3], "heading");
+    EXPECT_EQ(keys[4], "mag_st");
+    r.heading_ref = imud::ipc::HeadingRef::gyro;  // dead reckoning: neither is sent
+    const auto g = gpsd::att_object(r, 0);
+    EXPECT_FALSE(g.contains("heading"));
+    EXPECT_FALSE(g.contains("mheading"));
 }
 
 TEST(GpsdDialect, NoHeadingWhileUnreferenced) {

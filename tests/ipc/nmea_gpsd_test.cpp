@@ -128,8 +128,8 @@ TEST(NmeaGpsd, HdtWithAKnownDeclinationBecomesGpsdAtt) {
     std::thread feeder([&] {  // 10 reports a second until the ATT is seen
         SampleReport r;
         r.device = "sim0";
-        r.heading = 100.0 * 3.14159265358979323846 / 180;  // magnetic 100°
-        r.heading_referenced = true;
+        r.heading = r.mag_heading = 100.0 * 3.14159265358979323846 / 180;  // magnetic 100°
+        r.heading_ref = imud::ipc::HeadingRef::magnetic;
         for (std::int64_t i = 0; !done; ++i) {
             r.t_ns = i * 100'000'000LL;
             out.publish(r, 10);

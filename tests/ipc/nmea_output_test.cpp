@@ -108,8 +108,8 @@ SampleReport sample(const std::string& device, std::int64_t t_ns, bool reference
     SampleReport r;
     r.device = device;
     r.t_ns = t_ns;
-    r.heading = 1.0;  // 57.3°
-    r.heading_referenced = referenced;
+    r.heading = r.mag_heading = 1.0;  // 57.3°
+    r.heading_ref = referenced ? imud::ipc::HeadingRef::magnetic : imud::ipc::HeadingRef::none;
     r.gyro_corrected = {0, 0, -0.01};  // turning to starboard
     return r;
 }
@@ -190,7 +190,7 @@ TEST(NmeaOutput, DefaultDeviceIsTheFirstUntilItFallsSilent) {
     out.publish(sample("a", 0, true), 10);
     EXPECT_EQ(receive_n(rx.fd, 1).size(), 1u);
     SampleReport other = sample("b", 1'000'000'000, true);
-    other.heading = 2.0;
+    other.heading = other.mag_heading = 2.0;
     out.publish(other, 10);  // "a" still publishing: ignored
     EXPECT_EQ(out.stats().at("samples_ignored"), 1u);
     out.publish(sample("a", 1'500'000'000, true), 10);

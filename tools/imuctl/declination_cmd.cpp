@@ -10,6 +10,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "estimator/geomag/decimal_year.hpp"
 #include "estimator/geomag/wmm.hpp"
 #include "tools/imuctl/commands.hpp"
 
@@ -17,25 +18,21 @@ namespace imuctl {
 
 namespace {
 
+using imud::est::geomag::decimal_year_from_unix;
+
 struct DeclinationOptions {
     double lat = 0, lon = 0, height_km = 0;
     double year = 0;
     bool have_year = false;  ///< --year given (else: now)
 };
 
-/// Now as a decimal year (UTC): the year plus the elapsed fraction of it.
-double decimal_year_now() {
+double unix_now() {
     using namespace std::chrono;
-    const auto now = system_clock::now();
-    const year_month_day ymd{floor<days>(now)};
-    const sys_days start{ymd.year() / January / 1};
-    const sys_days next{(ymd.year() + years{1}) / January / 1};
-    const duration<double> into = now - start, length = next - start;
-    return static_cast<int>(ymd.year()) + into / length;
+    return duration<double>(system_clock::now().time_since_epoch()).count();
 }
 
 void run_declination(const DeclinationOptions& o) {
-    const double year = o.have_year ? o.year : decimal_year_now();
+    const double year = o.have_year ? o.year : decimal_year_from_unix(unix_now());
     if (!o.have_year &&
         (year < imud::est::geomag::kWmmFirstYear || year > imud::est::geomag::kWmmLastYear)) {
         std::ostringstream s;
