@@ -14,6 +14,7 @@ endif()
 add_library(imud_ipc STATIC
   request.cpp
   messages.cpp
+  iso_time.cpp
   imud_dialect.cpp
   tcp_listen.cpp
   gpsd/gpsd_dialect.cpp

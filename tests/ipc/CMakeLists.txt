@@ -2,6 +2,7 @@
 add_executable(ipc_tests
   test_request.cpp
   test_messages.cpp
+  test_iso_time.cpp
   test_watch.cpp
   test_paths.cpp
   test_client.cpp
