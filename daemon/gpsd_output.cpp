@@ -53,7 +53,7 @@ std::string GpsdHandler::poll_line() {
     const std::int64_t now = realtime_now_ns();
     nlohmann::ordered_json att = nlohmann::ordered_json::array();
     for (const ipc::SampleReport& r : devices_.latest(""))
-        att.push_back(ipc::gpsd::att_object(r, now));
+        att.push_back(ipc::gpsd::att_object(r));  // each at its sample's own time
     nlohmann::ordered_json j;
     j["class"] = "POLL";
     j["time"] = ipc::gpsd::iso8601_utc(now);

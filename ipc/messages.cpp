@@ -4,6 +4,8 @@
 #include <charconv>
 #include <numbers>
 
+#include "ipc/iso_time.hpp"
+
 #ifndef IMUD_IPC_RELEASE
 #define IMUD_IPC_RELEASE "0.0.0"
 #endif
@@ -93,6 +95,17 @@ void append_head(std::string& out, const char* cls, const SampleReport& r) {
     append_uint(out, r.seq);
     append_key(out, "t_ns");
     append_int(out, r.t_ns);
+    if (r.realtime_ns == 0) return;
+    // Microseconds: finer than any IMU's sample period (t_ns keeps the full resolution).
+    append_key(out, "time");
+    out += '"';
+    append_iso8601(out, r.realtime_ns, 6, true);
+    out += '"';
+    if (r.tai_offset_s == 0) return;
+    append_key(out, "time_tai");
+    out += '"';
+    append_iso8601(out, r.realtime_ns + r.tai_offset_s * 1'000'000'000, 6, false);
+    out += '"';
 }
 
 void append_imu(std::string& out, const SampleReport& r, bool corrected) {

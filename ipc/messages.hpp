@@ -27,6 +27,11 @@ struct SampleReport {
     std::string device;     ///< the device's name as listed in DEVICES (its path/URI)
     std::uint64_t seq = 0;  ///< per-device sequence number
     std::int64_t t_ns = 0;  ///< CLOCK_MONOTONIC [ns]
+    /// CLOCK_REALTIME at the sample's own instant t_ns [ns since the Unix epoch, UTC];
+    /// 0 = unknown (no "time" field).
+    std::int64_t realtime_ns = 0;
+    /// TAI − UTC [s] as the kernel knows it; 0 = unknown (no "time_tai" field).
+    std::int64_t tai_offset_s = 0;
     std::array<double, 3> acc{}, gyro{}, mag{};  ///< raw: [m/s²], [rad/s], [µT]
     bool has_mag = false;                        ///< mag holds a fresh reading
     double temp_c = NAN;                         ///< [°C]

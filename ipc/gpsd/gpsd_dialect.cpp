@@ -1,10 +1,9 @@
 #include "ipc/gpsd/gpsd_dialect.hpp"
 
-#include <time.h>
-
 #include <cmath>
-#include <cstdio>
 #include <set>
+
+#include "ipc/iso_time.hpp"
 
 namespace imud::ipc::gpsd {
 namespace {
@@ -21,13 +20,6 @@ constexpr Flag kFlags[] = {{"json", 1},   {"nmea", 2},     {"scaled", 4},
                            {"timing", 8}, {"split24", 16}, {"pps", 32}};
 constexpr int kRawShift = 6;
 constexpr std::uint32_t kRawMask = 3u << kRawShift;
-
-std::int64_t realtime_minus_monotonic_ns() {
-    timespec mono{}, real{};
-    clock_gettime(CLOCK_MONOTONIC, &mono);
-    clock_gettime(CLOCK_REALTIME, &real);
-    return (real.tv_sec - mono.tv_sec) * 1'000'000'000LL + (real.tv_nsec - mono.tv_nsec);
-}
 
 // v to `per_unit` steps; the division (not a product with 1e4) gives the double nearest to the
 // decimal, which prints short ("-0.2221", not "-0.22210000000000002").
@@ -71,26 +63,16 @@ std::string gpsd_line(const nlohmann::ordered_json& j) {
     return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) + "\r\n";
 }
 
-std::string iso8601_utc(std::int64_t realtime_ns) {
-    const std::int64_t s = realtime_ns >= 0 ? realtime_ns / 1'000'000'000
-                                            : (realtime_ns - 999'999'999) / 1'000'000'000;
-    const auto ms = static_cast<int>((realtime_ns - s * 1'000'000'000) / 1'000'000);
-    const time_t t = static_cast<time_t>(s);
-    tm u{};
-    gmtime_r(&t, &u);
-    char buf[96];  // room for any int the format could print
-    std::snprintf(buf, sizeof buf, "%04d-%02d-%02dT%02d:%02d:%02d.%03dZ", u.tm_year + 1900,
-                  u.tm_mon + 1, u.tm_mday, u.tm_hour, u.tm_min, u.tm_sec, ms);
-    return buf;
-}
+std::string iso8601_utc(std::int64_t realtime_ns) { return iso8601(realtime_ns, 3, true); }
 
 // gpsd 3.22's ATT, in the order of its own output: libgps's C parser stops at the first
 // attribute it does not know, so imud's additions (gyro_z, mheading) come last.
-nlohmann::ordered_json att_object(const SampleReport& r, std::int64_t realtime_ns) {
+nlohmann::ordered_json att_object(const SampleReport& r) {
     nlohmann::ordered_json j;
     j["class"] = "ATT";
     j["device"] = r.device;
-    j["time"] = iso8601_utc(realtime_ns);
+    // The sample's own wall-clock time (gpsd's is optional: left out while it is unknown).
+    if (r.realtime_ns != 0) j["time"] = iso8601_utc(r.realtime_ns);
     // gpsd's heading is from true north: imud knows no declination yet, so it sends the
     // magnetic heading as mheading (gpsd 3.23's name), and only while it is referenced.
     if (r.heading_referenced) j["mag_st"] = "N";
@@ -165,7 +147,7 @@ std::string GpsdDialect::watch_reply(const WatchSpec& w, const std::string& devi
 
 void GpsdDialect::encode(std::string& out, const SampleReport& r, Stream s) const {
     if (s != Stream::attitude) return;
-    out += gpsd_line(att_object(r, r.t_ns + realtime_minus_monotonic_ns()));
+    out += gpsd_line(att_object(r));
 }
 
 }  // namespace imud::ipc::gpsd

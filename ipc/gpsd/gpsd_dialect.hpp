@@ -36,9 +36,10 @@ private:
 /// One object as a gpsd line: compact JSON in the object's own order and CR LF (python3-gps
 /// unpacks only lines that end in "}\r\n").
 std::string gpsd_line(const nlohmann::ordered_json& j);
-/// ISO 8601 UTC with milliseconds and 'Z' ("2026-12-17T09:14:05.883Z") of CLOCK_REALTIME ns.
+/// ISO 8601 UTC with milliseconds and 'Z' ("2026-12-17T09:14:05.883Z") of CLOCK_REALTIME ns:
+/// gpsd's precision (libgps reads more digits, but gpsd itself writes three).
 std::string iso8601_utc(std::int64_t realtime_ns);
-/// The ATT object of one sample, `realtime_ns` its wall-clock time.
-nlohmann::ordered_json att_object(const SampleReport& r, std::int64_t realtime_ns);
+/// The ATT object of one sample; its "time" is the sample's r.realtime_ns (none while 0).
+nlohmann::ordered_json att_object(const SampleReport& r);
 
 }  // namespace imud::ipc::gpsd

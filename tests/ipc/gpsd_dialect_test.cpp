@@ -92,7 +92,9 @@ SampleReport sample(bool referenced) {
 }
 
 TEST(GpsdDialect, AttHasGpsdsNamesAndUnitsAndItsAdditionsLast) {
-    const auto j = gpsd::att_object(sample(true), 1'765'000'000'123'000'000);
+    SampleReport r = sample(true);
+    r.realtime_ns = 1'765'000'000'123'999'999;  // truncated to the millisecond, not rounded
+    const auto j = gpsd::att_object(r);
     std::vector<std::string> keys;
     for (const auto& [k, v] : j.items()) keys.push_back(k);
     ASSERT_GE(keys.size(), 4u);
@@ -111,10 +113,21 @@ TEST(GpsdDialect, AttHasGpsdsNamesAndUnitsAndItsAdditionsLast) {
 }
 
 TEST(GpsdDialect, NoHeadingWhileUnreferenced) {
-    const auto j = gpsd::att_object(sample(false), 0);
+    const auto j = gpsd::att_object(sample(false));
     for (const char* k : {"heading", "mheading", "mag_st", "yaw", "mag_x"})
         EXPECT_FALSE(j.contains(k)) << k;
-    EXPECT_EQ(j["time"], "1970-01-01T00:00:00.000Z");
+}
+
+TEST(GpsdDialect, TimeIsTheSamplesOwnAndLeftOutWhileUnknown) {
+    SampleReport r = sample(true);
+    EXPECT_FALSE(gpsd::att_object(r).contains("time"));  // realtime_ns 0: unknown
+    r.realtime_ns = -1;                                  // 1 ns before the epoch
+    EXPECT_EQ(gpsd::att_object(r)["time"], "1969-12-31T23:59:59.999Z");
+    r.realtime_ns = 1'798'218'603'123'456'789;
+    const gpsd::GpsdDialect d(10);
+    std::string out;
+    d.encode(out, r, Stream::attitude);  // not the time of sending
+    EXPECT_EQ(nlohmann::json::parse(out)["time"], "2026-12-25T17:10:03.123Z");
 }
 
 TEST(GpsdDialect, OnlyTheAttitudeStreamIsEncoded) {

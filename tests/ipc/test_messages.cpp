@@ -183,6 +183,32 @@ TEST(Encode, ControlLines) {
     EXPECT_EQ(l.at("s"), "\xEF\xBF\xBD");
 }
 
+TEST(Encode, TimeOfTheSampleBesideTNsAndOnlyWhenKnown) {
+    SampleReport r = test::sample("imu0", 9);
+    for (Stream s : kAllStreams) {  // realtime_ns 0: unknown, no field
+        const auto j = parse_line(encode(r, s));
+        EXPECT_FALSE(j.contains("time")) << stream_name(s);
+        EXPECT_FALSE(j.contains("time_tai")) << stream_name(s);
+    }
+    r.realtime_ns = 1'798'218'603'123'456'789;
+    r.tai_offset_s = 0;  // UTC known, TAI offset not
+    for (Stream s : kAllStreams) {
+        const std::string line = encode(r, s);
+        const auto j = parse_line(line);
+        EXPECT_EQ(j.at("time"), "2026-12-25T17:10:03.123456Z") << stream_name(s);
+        EXPECT_FALSE(j.contains("time_tai")) << stream_name(s);
+        EXPECT_NE(line.find(",\"t_ns\":" + std::to_string(r.t_ns) + ",\"time\":"),
+                  std::string::npos)
+            << line;
+    }
+    r.tai_offset_s = 37;
+    for (Stream s : kAllStreams) {
+        const auto j = parse_line(encode(r, s));
+        EXPECT_EQ(j.at("time"), "2026-12-25T17:10:03.123456Z") << stream_name(s);
+        EXPECT_EQ(j.at("time_tai"), "2026-12-25T17:10:40.123456") << stream_name(s);  // no 'Z'
+    }
+}
+
 TEST(Encode, EncodeToAppends) {
     const SampleReport r = test::sample("imu0", 9);
     std::string out = "prefix\n";
