@@ -316,6 +316,7 @@ void DeviceManager::run_batch(
     const std::function<void(const ipc::SampleReport&, double)>& publish) {
     std::lock_guard lock(mu_);
     drain_status_locked();
+    wall_clock_.refresh();  // before the batch: its samples are older than this read
     for (auto& s : slots_) {
         if (!s || s->opening || s->backlog.empty()) continue;
         for (const Sample& smp : s->backlog) process_locked(*s, smp, publish);
@@ -372,6 +373,8 @@ void DeviceManager::process_locked(
             s.dt_avg_s > 0 ? s.dt_avg_s + std::min(1.0, in.dt) * (in.dt - s.dt_avg_s) : in.dt;
     if (out.rejected) ++s.rejected;
     ipc::SampleReport r = report_of(s, smp, in, out);
+    r.realtime_ns = wall_clock_.realtime_ns(smp.t_ns);  // at the sample's instant, not now
+    r.tai_offset_s = wall_clock_.tai_offset_s();
     // WATCH rate decimation needs a rate: the nominal one, else the measured one.
     if (publish) publish(r, s.rate_hz > 0 ? s.rate_hz : (s.dt_avg_s > 0 ? 1.0 / s.dt_avg_s : 0.0));
     s.latest = std::move(r);

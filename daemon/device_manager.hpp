@@ -15,6 +15,7 @@
 #include "daemon/config.hpp"
 #include "daemon/device_json.hpp"
 #include "daemon/state_store.hpp"
+#include "daemon/wall_clock.hpp"
 #include "devices/device.hpp"
 #include "devices/sample_queue.hpp"
 #include "estimator/estimator.hpp"
@@ -85,6 +86,7 @@ private:
     std::function<void(const std::string&)> events_;
     mutable std::mutex mu_;
     std::vector<std::unique_ptr<Slot>> slots_;  // index = slot id; removed slots stay null
+    WallClock wall_clock_;  // the reports' "time": refreshed and read under mu_ (run_batch)
 
     std::mutex status_mu_;  // device threads report here, never under mu_
     std::deque<std::pair<std::uint32_t, DeviceStatus>> pending_status_;
