@@ -398,13 +398,21 @@ bool ImuLogReader::read_row(Sample& s) {
 // ---------------------------------------------------------------------------------------------
 // ImuLogWriter
 
-ImuLogWriter::ImuLogWriter(std::ostream& out, bool with_temp) : out_(out), with_temp_(with_temp) {
+ImuLogWriter::ImuLogWriter(std::ostream& out, bool with_temp, bool with_time)
+    : out_(out), with_temp_(with_temp), with_time_(with_time) {
     out_ << "t_s,gyr_x_rad_s,gyr_y_rad_s,gyr_z_rad_s,acc_x_m_s2,acc_y_m_s2,acc_z_m_s2,"
             "mag_x_uT,mag_y_uT,mag_z_uT"
-         << (with_temp_ ? ",temp_c\n" : "\n");
+         << (with_temp_ ? ",temp_c" : "") << (with_time_ ? ",time\n" : "\n");
 }
 
-void ImuLogWriter::write(const Sample& s) {
+namespace {
+// An ISO 8601 time as the protocol writes it, short enough for the row buffer.
+bool is_iso_time_text(std::string_view t) {
+    return t.size() <= 40 && t.find_first_not_of("0123456789-:.TZ") == std::string_view::npos;
+}
+}  // namespace
+
+void ImuLogWriter::write(const Sample& s, std::string_view time) {
     char buf[512];
     char* p = buf;
     char* const end = buf + sizeof buf;
@@ -432,6 +440,10 @@ void ImuLogWriter::write(const Sample& s) {
     for (double v : s.acc) number(v, s.has(kHasAcc));
     for (double v : s.mag) number(v, s.has(kHasMag));
     if (with_temp_) number(s.temp_c, s.has(kHasTemp));
+    if (with_time_) {
+        *p++ = ',';
+        if (is_iso_time_text(time)) p = std::copy(time.begin(), time.end(), p);
+    }
     *p++ = '\n';
     out_.write(buf, p - buf);
 }

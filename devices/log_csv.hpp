@@ -77,9 +77,10 @@ private:
 };
 
 /// The IMU log format: columns t_s, gyr_{x,y,z}_rad_s, acc_{x,y,z}_m_s2, mag_{x,y,z}_uT
-/// [, temp_c] in any order, other columns ignored; or the Fusion example header
-/// (Time (s), Gyroscope X (deg/s), Accelerometer X (g), Magnetometer X (uT) ...) converted to SI
-/// (1 g = 9.80665 m/s²). Mag columns optional (then no kHasMag); all three or none.
+/// [, temp_c] in any order, other columns ignored (they need not be numbers: the writer's
+/// `time` is text); or the Fusion example header (Time (s), Gyroscope X (deg/s),
+/// Accelerometer X (g), Magnetometer X (uT) ...) converted to SI (1 g = 9.80665 m/s²). Mag
+/// columns optional (then no kHasMag); all three or none.
 ///
 /// Per row: a group (gyr, acc, mag, temp) whose fields are all finite sets its valid bit; a
 /// NaN/empty group leaves it clear (that is how the writer stores "no fresh reading").
@@ -120,18 +121,22 @@ private:
     double last_t_ = 0;
 };
 
-/// Writes the imud IMU format: header t_s,gyr_x_rad_s,...,mag_z_uT[,temp_c], then one row per
-/// sample. t_s is written exactly from t_ns (9 decimals); values as shortest round-trip
-/// numbers; a group without its valid bit is written as 'nan'.
+/// Writes the imud IMU format: header t_s,gyr_x_rad_s,...,mag_z_uT[,temp_c][,time], then one
+/// row per sample. t_s is written exactly from t_ns (9 decimals); values as shortest round-trip
+/// numbers; a group without its valid bit is written as 'nan'. `time` is the sample's
+/// wall-clock time as text (the protocol's ISO 8601 "time", e.g. 2026-12-21T17:10:03.123456Z),
+/// empty when unknown; ImuLogReader ignores it like any other extra column.
 class ImuLogWriter {
 public:
     /// Writes the header immediately (an empty recording is still a valid file).
-    explicit ImuLogWriter(std::ostream& out, bool with_temp = true);
-    void write(const Sample& s);
+    explicit ImuLogWriter(std::ostream& out, bool with_temp = true, bool with_time = false);
+    /// `time` goes to the time column (when there is one); text that is not an ISO 8601 time
+    /// (any character but digits and "-:.TZ") is left out: the field stays one CSV field.
+    void write(const Sample& s, std::string_view time = {});
 
 private:
     std::ostream& out_;
-    bool with_temp_;
+    bool with_temp_, with_time_;
 };
 
 }  // namespace imud

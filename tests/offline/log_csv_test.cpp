@@ -3,6 +3,7 @@
 // real recorded files.
 #include "devices/log_csv.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstring>
@@ -441,6 +442,39 @@ TEST(ImuLogWriter, RoundTripIsExact) {
         }
         EXPECT_FALSE(r.next(s));
     }
+}
+
+TEST(ImuLogWriter, TimeColumnIsWrittenAndTheLogStillReads) {
+    std::ostringstream out;
+    {
+        ImuLogWriter w(out, true, true);
+        Sample s;
+        s.valid = kHasGyr | kHasAcc;
+        s.gyr = {0.01, 0.02, 0.03};
+        s.acc = {0, 0, 9.81};
+        s.t_ns = 5'000'000'000;
+        w.write(s, "2026-12-21T17:10:03.123456Z");
+        s.t_ns += 10'000'000;
+        w.write(s);  // unknown: an empty field
+        s.t_ns += 10'000'000;
+        w.write(s, "12,3\nx");  // not a time: left out, the row stays whole
+    }
+    const std::string text = out.str();
+    EXPECT_EQ(text.substr(0, text.find('\n')), kImudHeader + ",temp_c,time");
+    EXPECT_NE(text.find(",nan,2026-12-21T17:10:03.123456Z\n"), std::string::npos) << text;
+    EXPECT_NE(text.find("5.010000000,"), std::string::npos) << text;
+    EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 4);
+
+    std::istringstream back(text);
+    ImuLogReader r(back, "timed.csv");  // as replay: and imuctl process read it
+    Sample s;
+    std::vector<std::int64_t> t;
+    while (r.next(s)) {
+        EXPECT_TRUE(s.has(kHasGyr) && s.has(kHasAcc));
+        EXPECT_EQ(s.gyr[2], 0.03);
+        t.push_back(s.t_ns);
+    }
+    EXPECT_EQ(t, (std::vector<std::int64_t>{5'000'000'000, 5'010'000'000, 5'020'000'000}));
 }
 
 TEST(ImuLogWriter, EmptyRecordingIsHeaderOnly) {

@@ -1,4 +1,5 @@
-// imuctl record: write a device's raw samples to a CSV log that replay: and process read back.
+// imuctl record: write a device's raw samples (and their wall-clock time) to a CSV log that
+// replay: and process read back.
 #include <cmath>
 #include <fstream>
 #include <iostream>
@@ -61,7 +62,8 @@ void register_record(CLI::App& app, GlobalOptions& g) {
             if (!file) throw Failure(kInputError, "cannot write " + o->file);
         }
         std::ostream& out = o->file == "-" ? std::cout : file;
-        imud::ImuLogWriter writer(out);
+        // The daemon's wall-clock "time" of each sample goes along (empty from one without it).
+        imud::ImuLogWriter writer(out, true, true);
         ask(*c,
             request_line("WATCH", {{"enable", true},
                                    {"device", dev},
@@ -82,7 +84,8 @@ void register_record(CLI::App& app, GlobalOptions& g) {
             imud::Sample s = sample_from(*j);
             if (t0 < 0) t0 = s.t_ns;
             if (o->seconds > 0 && static_cast<double>(s.t_ns - t0) * 1e-9 > o->seconds) break;
-            writer.write(s);
+            const auto time = j->find("time");
+            writer.write(s, time != j->end() && time->is_string() ? time->get<std::string>() : "");
             ++n;
         }
         out.flush();
