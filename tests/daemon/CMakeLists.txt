@@ -1,6 +1,6 @@
 # Integration tests: the real imud and imuctl binaries, real sockets, real processes (Python 3).
 find_program(PYTHON3 NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
-foreach(t protocol lifecycle imuctl replay_equivalence serial hotplug hostile gpsd mqtt nmea)
+foreach(t protocol lifecycle imuctl replay_equivalence serial hotplug hostile gpsd mqtt nmea time)
   add_test(NAME daemon_${t}
            COMMAND ${PYTHON3} -m unittest -v test_${t}
            WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
@@ -9,10 +9,11 @@ foreach(t protocol lifecycle imuctl replay_equivalence serial hotplug hostile gp
     ENVIRONMENT "IMUD_BUILD_DIR=${CMAKE_BINARY_DIR};IMUD_BIN=$<TARGET_FILE:imud>;IMUCTL_BIN=$<TARGET_FILE:imuctl>;IMUD_DATA_DIR=${IMUD_DATA_DIR};PYTHONDONTWRITEBYTECODE=1")
 endforeach()
 
-# In-process units of the daemon: config parsing, the state store, the USB auto-add.
+# In-process units of the daemon: config parsing, the state store, the USB auto-add, the
+# wall clock.
 add_executable(daemon_unit_tests config_test.cpp device_manager_test.cpp state_store_test.cpp
                nmea_config_test.cpp
-               usb_autoadd_test.cpp)
+               usb_autoadd_test.cpp wall_clock_test.cpp)
 target_link_libraries(daemon_unit_tests PRIVATE imud_daemon GTest::gtest_main)
 gtest_discover_tests(daemon_unit_tests DISCOVERY_TIMEOUT 30)
 

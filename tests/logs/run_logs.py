@@ -321,6 +321,10 @@ class Run:
                     out.append("# runner: t_ns of %s seq %d does not increase" % (dev, obj["seq"]))
                 last_t[dev] = t
                 text = re.sub(r',"t_ns":\d+|"t_ns":\d+,', "", text, count=1)
+                # The wall clock of the run: present and well-formed, its value left out.
+                if not re.fullmatch(r"\d{4}-\d\d-\d\dT\d\d:\d\d:\d\d\.\d{6}Z", obj.get("time", "")):
+                    out.append("# runner: no ISO 8601 time in %s seq %d" % (dev, obj["seq"]))
+                text = re.sub(r',"time(_tai)?":"[^"]*"', "", text)
             if cls in ("DEVICE", "DEVICES"):
                 # From the sample times, which depend on when the reads happened: zero or not.
                 text = re.sub(r'"measured_rate":(?!0\.0[,}])[0-9.e+-]+', '"measured_rate":@RATE@', text)
