@@ -184,9 +184,14 @@ device (state, driver, rate, method, samples, dropped). With *--json*:
 *imuctl record* [*-d* _PATH_] [*-n* _N_] [*-t* _SECONDS_] _FILE_
 
 Record a device's raw samples to a CSV log in the imud IMU format (header
-*t_s,gyr_x_rad_s,gyr_y_rad_s,gyr_z_rad_s,acc_x_m_s2,...*, magnetometer and
-temperature columns when present; SI units; *t_s* from the daemon's
-CLOCK_MONOTONIC). *replay:* devices and *imuctl process* read it back. _FILE_
+*t_s,gyr_x_rad_s,...,mag_z_uT,temp_c,time*: gyroscope, accelerometer,
+magnetometer, temperature; SI units, "nan" where a sample has no reading; *t_s* from the daemon's
+CLOCK_MONOTONIC). The last column, *time*, is the sample's wall-clock time as
+the daemon sends it (ISO 8601 UTC with microseconds, e.g.
+2026-12-21T17:10:03.123456Z; empty from a daemon that does not send it; see
+*imud-protocol*(7), WALL-CLOCK TIME): the one text column, which *replay:*
+and *imuctl process* ignore like any column they do not use. They read the
+log back, as they read logs written before the column existed. _FILE_
 "-" is standard output. At the end the number of samples recorded (and lost,
 if the client was too slow) is printed to standard error.
 

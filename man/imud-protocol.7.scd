@@ -55,6 +55,8 @@ Responses (daemon to client):
   IEEE-754 single-precision value (at most 9 significant digits, e.g. 0.1,
   -9.80665, 1.5e-05): the sensors have no more precision than that.
 - Times are *t_ns*: CLOCK_MONOTONIC of the daemon's host, in nanoseconds.
+  The stream classes also carry *time*, the host's wall clock at that
+  instant (see WALL-CLOCK TIME).
 - Angular rates are in deg/s and angles in degrees (gpsd's units); the
   daemon works in SI units (rad/s, rad) and converts at the socket.
 - Strings are valid UTF-8; invalid bytes in names or messages are replaced by
@@ -404,6 +406,33 @@ device and saves its estimator state. Reply: a *DEVICE* object with
 
 In the tables, "Yes\*" means always present unless the value is not finite.
 
+## WALL-CLOCK TIME
+
+*t_ns* orders samples and measures intervals: it never jumps. To line
+samples up with a camera, a GNSS log or another host, every *IMU*, *ATT* and
+*BIAS* object also has *time*: the host's CLOCK_REALTIME (UTC) at the
+sample's own instant *t_ns*, not at the moment the line is sent, as ISO 8601
+with six decimals (truncated) and "Z": "2026-12-21T17:10:03.123456Z". The objects of one sample carry the
+same *time*; a *POLL* or *?BIAS* answered later still gives the sample's own.
+
+The daemon reads the offset CLOCK_REALTIME - CLOCK_MONOTONIC once per batch
+of samples (a realtime read between two monotonic ones) and maps each *t_ns*
+with the offset in force at that instant. A step of the wall clock
+(*date -s*, an NTP client's first synchronisation: a change of more than 1 ms
+between two reads) changes the *time* of the samples after it; samples
+before it keep theirs and *t_ns* is not affected. The step is dated halfway
+between the two reads around it, at most a batch apart (a few ms while
+samples flow, 100 ms when idle). A slew (NTP's gradual correction, at most
+0.5 ms/s) is followed as it goes. *time* is only as accurate as the host's
+clock.
+
+*time_tai* is the same instant on the TAI time scale (International Atomic
+Time: UTC plus the leap seconds so far, 37 s since 2017; no leap seconds of
+its own), written like *time* but without "Z" so that no reader takes it for
+UTC: "2026-12-21T17:10:40.123456". It is sent only when the kernel knows the TAI offset (the *tai* of
+*adjtimex*(2): CLOCK_TAI differs from CLOCK_REALTIME), which *chronyd* sets
+with *leapsectz* and *ntpd* with a leap-second file.
+
 ## IMU
 
 One per sample and kind. Names and units follow gpsd's IMU class where they
@@ -434,6 +463,16 @@ overlap.
 :  integer
 :  ns
 :  CLOCK_MONOTONIC time of the sample
+|  time
+:  Yes
+:  string
+:  -
+:  the host's wall clock (UTC) at *t_ns*: ISO 8601 with microseconds and "Z" (see WALL-CLOCK TIME)
+|  time_tai
+:  No
+:  string
+:  -
+:  the same instant in TAI, without "Z"; only when the kernel knows the TAI offset
 |  kind
 :  Yes
 :  string
@@ -462,6 +501,7 @@ overlap.
 
 ```
 {"class":"IMU","device":"sim0","seq":1234,"t_ns":81234567890,
+ "time":"2026-12-21T17:10:03.123456Z",
  "kind":"corrected",
  "acc_x":0.012,"acc_y":-0.034,"acc_z":9.8071,"gyro_x":0.0021,
  "gyro_y":-0.0007,
@@ -497,6 +537,16 @@ The estimated attitude, one per sample.
 :  Yes
 :  integer
 :  ns
+:  as in *IMU*
+|  time
+:  Yes
+:  string
+:  -
+:  as in *IMU*
+|  time_tai
+:  No
+:  string
+:  -
 :  as in *IMU*
 |  heading
 :  Yes\*
@@ -536,6 +586,7 @@ The estimated attitude, one per sample.
 
 ```
 {"class":"ATT","device":"sim0","seq":1234,"t_ns":81234567890,
+ "time":"2026-12-21T17:10:03.123456Z",
  "heading":123.4,
  "pitch":1.25,"roll":-0.5,"yaw":123.4,"quat":{"w":0.4794,"x":0.0012,
  "y":-0.0101,
@@ -572,6 +623,16 @@ The estimated gyroscope bias: one per sample when watched, and the reply to
 :  integer
 :  ns
 :  as in *IMU*
+|  time
+:  Yes
+:  string
+:  -
+:  as in *IMU*
+|  time_tai
+:  No
+:  string
+:  -
+:  as in *IMU*
 |  gyro_x, gyro_y, gyro_z
 :  Yes\*
 :  number
@@ -595,6 +656,7 @@ The estimated gyroscope bias: one per sample when watched, and the reply to
 
 ```
 {"class":"BIAS","device":"sim0","seq":1234,"t_ns":81234567890,
+ "time":"2026-12-21T17:10:03.123456Z",
  "gyro_x":0.3001,
  "gyro_y":-0.1999,"gyro_z":0.5002,"sigma":0.0031,"method":"hybrid",
  "stationary":true}
