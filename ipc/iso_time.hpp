@@ -1,5 +1,6 @@
 // ISO 8601 text of a wall-clock time, written without gmtime: the per-sample encoders call it
-// for every IMU, ATT and BIAS line, so it is integer arithmetic and fixed-width digits only.
+// for every IMU, ATT and BIAS line, so it is integer arithmetic and fixed-width digits only,
+// and each thread keeps the date-and-second text of the last two seconds it wrote.
 #pragma once
 
 #include <cstdint>
