@@ -105,8 +105,17 @@ class WallClockTimeTest(DaemonTest):
         c.request('?WATCH={"enable":true,"raw":true};', "WATCH")
         added = c.request('?ADD={"uri":"replay:%s?speed=max","name":"again"};' % rec, "DEVICE")
         self.assertEqual(added.get("class"), "DEVICE", added)
-        got = c.until("IMU", timeout=10, pred=lambda o: o["device"] == "again")
-        self.assertRegex(got["time"], ISO_UTC)  # replayed samples get the time of the replay
+        last = c.until("IMU", timeout=30, pred=lambda o: o["device"] == "again" and o["seq"] == 99)
+        self.assertRegex(last["time"], ISO_UTC)  # replayed samples: the time of the replay
+        # Asked after the end, POLL gives the last sample with the time it had when streamed:
+        # the sample's own, not the time of the reply.
+        c.request('?WATCH={"enable":false};', "WATCH")
+        poll = c.request("?POLL;", "POLL")
+        imu = [o for o in poll["imu"] if o["device"] == "again"]
+        att = [o for o in poll["att"] if o["device"] == "again"]
+        self.assertEqual([o["seq"] for o in imu], [last["seq"]])
+        self.assertEqual(imu[0]["time"], last["time"])
+        self.assertEqual(att[0]["time"], last["time"])
         c.close()
 
 
