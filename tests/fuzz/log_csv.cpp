@@ -1,6 +1,7 @@
 // Fuzz target log_csv: the CSV log readers. The first byte chooses the plain CsvReader (with
 // parse_only from its bits) or the IMU log reader; what the IMU reader accepts is written back
-// with ImuLogWriter and must read back to the same samples.
+// with ImuLogWriter (with a time column of text from the input when bit 1 says so) and must read
+// back to the same samples.
 #include "devices/log_csv.hpp"
 
 #include <cmath>
@@ -35,7 +36,7 @@ bool same_group(const imud::Vec3d& a, const imud::Vec3d& b) {
     return std::memcmp(&a, &b, sizeof a) == 0;
 }
 
-void imu(const std::string& text) {
+void imu(std::uint8_t mode, const std::string& text) {
     std::vector<imud::Sample> got;
     bool with_temp = false;
     try {
@@ -48,8 +49,10 @@ void imu(const std::string& text) {
         return;
     }
     std::ostringstream out;
-    imud::ImuLogWriter w(out, with_temp);
-    for (const auto& s : got) w.write(s);
+    imud::ImuLogWriter w(out, with_temp, (mode & 2) != 0);
+    // The time column takes only ISO 8601 characters; anything else must not break the row.
+    const std::string_view time = std::string_view(text).substr(0, 32);
+    for (const auto& s : got) w.write(s, time);
     std::istringstream back(out.str());
     imud::ImuLogReader r(back, "rewritten.csv");  // a LogError here escapes: a finding
     imud::Sample s;
@@ -77,7 +80,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const auto body = in.rest();
     const std::string text(body.begin(), body.end());
     if (mode & 1) {
-        imu(text);
+        imu(mode, text);
         return 0;
     }
     try {
