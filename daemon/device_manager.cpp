@@ -92,8 +92,9 @@ Vec3d to_array(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
 }  // namespace
 
 DeviceManager::DeviceManager(SampleQueue& queue, StateStore* store,
-                             std::function<void(const std::string&)> events)
-    : queue_(queue), store_(store), events_(std::move(events)) {}
+                             std::function<void(const std::string&)> events,
+                             WallClock::Source clock)
+    : queue_(queue), store_(store), events_(std::move(events)), wall_clock_(std::move(clock)) {}
 
 DeviceManager::~DeviceManager() { remove_all(); }
 

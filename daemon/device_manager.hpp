@@ -25,9 +25,11 @@ namespace imud {
 
 class DeviceManager {
 public:
-    /// `events` receives DEVICE lines (add, remove, state changes) for broadcasting.
+    /// `events` receives DEVICE lines (add, remove, state changes) for broadcasting; `clock`
+    /// gives the reports' wall-clock time (a fake one in tests).
     DeviceManager(SampleQueue& queue, StateStore* store,
-                  std::function<void(const std::string&)> events);
+                  std::function<void(const std::string&)> events,
+                  WallClock::Source clock = WallClock::system_source());
     ~DeviceManager();
 
     /// Builds, starts and lists a device. Throws UriError/DeviceError (nothing is added then).

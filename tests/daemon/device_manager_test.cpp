@@ -1,5 +1,6 @@
 // DeviceManager: a device's open runs without the table lock, so a slow or hung open stalls
 // neither the estimator thread nor the listings, and the samples it pushes meanwhile are kept.
+// And the reports' wall-clock time across a clock step.
 #include "daemon/device_manager.hpp"
 
 #include <chrono>
@@ -126,6 +127,37 @@ TEST(DeviceManager, EmptyNameMatchesNoDevice) {
     EXPECT_FALSE(mgr.find(""));
     EXPECT_FALSE(mgr.remove(""));
     EXPECT_EQ(mgr.list().size(), 1u);
+}
+
+// The reports' wall-clock time through a step of a fake realtime clock: t_ns goes on as the
+// device stamped it, `time` follows the step from the step on.
+TEST(DeviceManager, AClockStepMovesTheTimeOfLaterSamplesAndNeverTNs) {
+    constexpr std::int64_t kMs = 1'000'000, kS = 1'000'000'000;
+    std::int64_t mono = 1'015 * kMs, offset = 1'798'000'000 * kS;
+    WallClock::Source fake{[&] { return mono; }, [&] { return mono + offset; }, {}};
+    SampleQueue queue(64);
+    DeviceManager mgr(queue, nullptr, {}, fake);
+    auto dev = std::make_unique<GatedDevice>(4);  // t_ns 1.00, 1.01, 1.02, 1.03 s
+    dev->open_gate();
+    mgr.add(DeviceConfig{"gated:", "g", {}}, {}, std::move(dev));
+    std::vector<Sample> batch;
+    queue.pop_all(batch, 0ms);
+    ASSERT_EQ(batch.size(), 4u);
+    std::vector<ipc::SampleReport> got;
+    auto publish = [&](const ipc::SampleReport& r, double) { got.push_back(r); };
+
+    mgr.run_batch({batch[0], batch[1]}, publish);  // read at 1.015 s
+    const std::int64_t before = offset;
+    offset += 5 * kS;  // date -s: five seconds ahead
+    mono = 1'035 * kMs;
+    mgr.run_batch({batch[2], batch[3]}, publish);  // sees the step: dated at 1.025 s
+    ASSERT_EQ(got.size(), 4u);
+    for (std::size_t i = 0; i < 4; ++i) EXPECT_EQ(got[i].t_ns, batch[i].t_ns) << i;
+    EXPECT_EQ(got[0].realtime_ns, batch[0].t_ns + before);
+    EXPECT_EQ(got[1].realtime_ns, batch[1].t_ns + before);
+    EXPECT_EQ(got[2].realtime_ns, batch[2].t_ns + before);  // before the step, though mapped after
+    EXPECT_EQ(got[3].realtime_ns, batch[3].t_ns + before + 5 * kS);
+    EXPECT_EQ(got[3].tai_offset_s, 0);  // the fake knows no TAI offset
 }
 
 }  // namespace
