@@ -421,8 +421,8 @@ with the offset in force at that instant. A step of the wall clock
 (*date -s*, an NTP client's first synchronisation: a change of more than 1 ms
 between two reads) changes the *time* of the samples after it; samples
 before it keep theirs and *t_ns* is not affected. The step is dated halfway
-between the two reads around it, at most a batch apart (a few ms while
-samples flow, 100 ms when idle). A slew (NTP's gradual correction, at most
+between the two reads around it, one batch apart: about one sample period of
+the fastest device while samples flow, at most 100 ms. A slew (NTP's gradual correction, at most
 0.5 ms/s) is followed as it goes. *time* is only as accurate as the host's
 clock.
 
