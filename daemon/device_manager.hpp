@@ -16,6 +16,7 @@
 #include "daemon/declination.hpp"
 #include "daemon/device_json.hpp"
 #include "daemon/state_store.hpp"
+#include "daemon/wall_clock.hpp"
 #include "devices/device.hpp"
 #include "devices/sample_queue.hpp"
 #include "estimator/estimator.hpp"
@@ -25,9 +26,11 @@ namespace imud {
 
 class DeviceManager {
 public:
-    /// `events` receives DEVICE lines (add, remove, state changes) for broadcasting.
+    /// `events` receives DEVICE lines (add, remove, state changes) for broadcasting; `clock`
+    /// gives the reports' wall-clock time (a fake one in tests).
     DeviceManager(SampleQueue& queue, StateStore* store,
-                  std::function<void(const std::string&)> events);
+                  std::function<void(const std::string&)> events,
+                  WallClock::Source clock = WallClock::system_source());
     ~DeviceManager();
 
     /// Builds, starts and lists a device. Throws UriError/DeviceError (nothing is added then).
@@ -91,6 +94,7 @@ private:
     mutable std::mutex mu_;
     const Declination* declination_ = nullptr;
     std::vector<std::unique_ptr<Slot>> slots_;  // index = slot id; removed slots stay null
+    WallClock wall_clock_;  // the reports' "time": refreshed and read under mu_ (run_batch)
 
     std::mutex status_mu_;  // device threads report here, never under mu_
     std::deque<std::pair<std::uint32_t, DeviceStatus>> pending_status_;

@@ -63,6 +63,7 @@ TEST(Encode, CorrectedImuUsesTheCorrectedGyro) {
 TEST(Encode, AttitudeInDegreesWithHeadingInZeroTo360) {
     SampleReport r = test::sample("imu0", 1);
     r.heading = -std::numbers::pi / 2;
+    r.heading_ref = imud::ipc::HeadingRef::magnetic;
     r.pitch = 0.1;
     r.roll = -0.2;
     r.quat = {0.7071067811865476, 0, 0, -0.7071067811865476};
@@ -84,6 +85,37 @@ TEST(Encode, AttitudeInDegreesWithHeadingInZeroTo360) {
     expect_float(parse_line(encode(r, Stream::attitude)), "heading", 0.5 * kDeg);
     r.heading = -1e-18;  // must not come out as 360
     EXPECT_LT(parse_line(encode(r, Stream::attitude)).at("heading").get<double>(), 360.0);
+}
+
+TEST(Encode, TheHeadingReferenceAndItsFields) {
+    using imud::ipc::HeadingRef;
+    SampleReport r = test::sample("imu0", 1);
+    r.heading = 1.0;
+    r.heading_ref = HeadingRef::none;  // never referenced: no heading, no yaw
+    auto j = parse_line(encode(r, Stream::attitude));
+    EXPECT_EQ(j.at("heading_ref"), "none");
+    for (const char* k : {"heading", "yaw", "mag_heading", "declination", "heading_age_s"})
+        EXPECT_FALSE(j.contains(k)) << k;
+    r.heading_ref = HeadingRef::true_north;
+    r.mag_heading = -0.1;  // wrapped like the heading
+    r.declination = 0.05;
+    j = parse_line(encode(r, Stream::attitude));
+    EXPECT_EQ(j.at("heading_ref"), "true");
+    expect_float(j, "heading", 1.0 * kDeg);
+    expect_float(j, "mag_heading", 360 - 0.1 * kDeg);
+    expect_float(j, "declination", 0.05 * kDeg);
+    EXPECT_FALSE(j.contains("heading_age_s"));
+    r.heading_ref = HeadingRef::gyro;
+    r.heading_age_s = 3.25;
+    j = parse_line(encode(r, Stream::attitude));
+    EXPECT_EQ(j.at("heading_ref"), "gyro");
+    expect_float(j, "heading_age_s", 3.25);
+    r.heading_ref = HeadingRef::magnetic;
+    r.declination = NAN;
+    r.heading_age_s = NAN;
+    j = parse_line(encode(r, Stream::attitude));
+    EXPECT_EQ(j.at("heading_ref"), "magnetic");
+    EXPECT_FALSE(j.contains("declination"));
 }
 
 TEST(Encode, BiasInDegreesPerSecond) {
@@ -181,6 +213,32 @@ TEST(Encode, ControlLines) {
 
     const auto l = parse_line(json_line({{"class", "X"}, {"s", std::string("\xFF")}}));
     EXPECT_EQ(l.at("s"), "\xEF\xBF\xBD");
+}
+
+TEST(Encode, TimeOfTheSampleBesideTNsAndOnlyWhenKnown) {
+    SampleReport r = test::sample("imu0", 9);
+    for (Stream s : kAllStreams) {  // realtime_ns 0: unknown, no field
+        const auto j = parse_line(encode(r, s));
+        EXPECT_FALSE(j.contains("time")) << stream_name(s);
+        EXPECT_FALSE(j.contains("time_tai")) << stream_name(s);
+    }
+    r.realtime_ns = 1'798'218'603'123'456'789;
+    r.tai_offset_s = 0;  // UTC known, TAI offset not
+    for (Stream s : kAllStreams) {
+        const std::string line = encode(r, s);
+        const auto j = parse_line(line);
+        EXPECT_EQ(j.at("time"), "2026-12-25T17:10:03.123456Z") << stream_name(s);
+        EXPECT_FALSE(j.contains("time_tai")) << stream_name(s);
+        EXPECT_NE(line.find(",\"t_ns\":" + std::to_string(r.t_ns) + ",\"time\":"),
+                  std::string::npos)
+            << line;
+    }
+    r.tai_offset_s = 37;
+    for (Stream s : kAllStreams) {
+        const auto j = parse_line(encode(r, s));
+        EXPECT_EQ(j.at("time"), "2026-12-25T17:10:03.123456Z") << stream_name(s);
+        EXPECT_EQ(j.at("time_tai"), "2026-12-25T17:10:40.123456") << stream_name(s);  // no 'Z'
+    }
 }
 
 TEST(Encode, EncodeToAppends) {
