@@ -2,6 +2,7 @@
 #include "devices/registry.hpp"
 
 #include "devices/busdev/bus_device.hpp"
+#include "devices/common_keys.hpp"
 #include "devices/hid/hid_device.hpp"
 #include "devices/iio/iio_device.hpp"
 #include "devices/replay/replay_device.hpp"
@@ -54,8 +55,11 @@ std::vector<DeviceBackendInfo> device_backends() {
 
 std::unique_ptr<Device> make_device(const std::string& text) {
     const DeviceUri uri = DeviceUri::parse(text);
+    // The keys of every scheme are checked here, then hidden from the backend's own check.
+    uri_mount(uri);
+    uri_mag_mount(uri);
     for (const auto& b : kBackends)
-        if (uri.scheme == b.scheme) return b.make(uri);
+        if (uri.scheme == b.scheme) return b.make(without_common_keys(uri));
     std::string known;
     for (const auto& s : device_schemes()) known += (known.empty() ? "" : ", ") + s;
     throw uri.error("unknown scheme '" + uri.scheme + "' (known: " + known + ")");
