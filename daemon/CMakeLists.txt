@@ -3,7 +3,7 @@ add_library(imud_daemon STATIC
   config.cpp state_store.cpp systemd.cpp privileges.cpp log.cpp device_json.cpp
   device_manager.cpp device_opener.cpp request_handler.cpp usb_autoadd.cpp daemon.cpp
   outputs.cpp configured_outputs.cpp config_values.cpp nmea_config.cpp mqtt_config.cpp
-  gpsd_config.cpp gpsd_output.cpp)
+  gpsd_config.cpp gpsd_output.cpp mount_config.cpp)
 target_include_directories(imud_daemon PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(imud_daemon PUBLIC imud_estimator imud_devices imud_ipc
                       PkgConfig::TOMLPP PkgConfig::SYSTEMD nlohmann_json::nlohmann_json Threads::Threads)

@@ -15,6 +15,7 @@
 #include <toml++/toml.h>
 
 #include "daemon/config_values.hpp"
+#include "daemon/mount_config.hpp"
 #include "devices/format_number.hpp"
 #include "estimator/params.hpp"
 
@@ -134,7 +135,7 @@ Config parse_config(const std::string& text, const std::string& source) {
             std::string key = "device[" + std::to_string(i) + "]";
             const toml::table* dt = dn.as_table();
             if (!dt) fail(source, dn, key, "expected a table");
-            check_keys(source, *dt, key + ".", {"uri", "name", "estimator"});
+            check_keys(source, *dt, key + ".", {"uri", "name", "estimator", "mount", "mag_mount"});
             DeviceConfig d;
             const toml::node* u = dt->get("uri");
             if (!u) fail(source, dn, key, "missing 'uri'");
@@ -142,6 +143,9 @@ Config parse_config(const std::string& text, const std::string& source) {
             if (auto* nm = dt->get("name")) d.name = get_string(source, *nm, key + ".name");
             if (auto* e = dt->get("estimator"))
                 d.estimator = parse_estimator(source, *e, key + ".estimator");
+            if (auto* m = dt->get("mount")) d.mount = parse_mount_value(source, *m, key + ".mount");
+            if (auto* m = dt->get("mag_mount"))
+                d.mag_mount = parse_mount_value(source, *m, key + ".mag_mount");
             c.devices.push_back(std::move(d));
         }
     }

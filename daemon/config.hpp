@@ -6,11 +6,13 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "daemon/gpsd_config.hpp"
 #include "daemon/mqtt_config.hpp"
 #include "daemon/nmea_config.hpp"
+#include "devices/mount.hpp"
 #include "devices/usb/usb_scan.hpp"
 
 namespace imud {
@@ -25,7 +27,17 @@ struct DeviceConfig {
     std::string uri;
     std::string name;  ///< "" = derived from the URI
     std::map<std::string, std::string>
-        estimator;  ///< parameter overrides, by est::param_table() name
+        estimator;              ///< parameter overrides, by est::param_table() name
+    std::optional<Mat3> mount;  ///< sensor → body rotation (else the URI's mount=, else identity)
+    std::optional<Mat3> mag_mount;  ///< the magnetometer's, when its axes differ (else mount)
+
+    /// A device given by its URI alone (--device, hotplug), the rest at their defaults.
+    static DeviceConfig of_uri(std::string uri, std::string name = "") {
+        DeviceConfig d;
+        d.uri = std::move(uri);
+        d.name = std::move(name);
+        return d;
+    }
 };
 
 /// The [usb] table: which USB devices are IMUs beyond the built-in ones, and whether imud

@@ -18,6 +18,7 @@
 #include "daemon/device_manager.hpp"
 #include "daemon/device_opener.hpp"
 #include "daemon/log.hpp"
+#include "daemon/mount_config.hpp"
 #include "daemon/outputs.hpp"
 #include "daemon/privileges.hpp"
 #include "daemon/request_handler.hpp"
@@ -91,7 +92,7 @@ std::unique_ptr<UsbAutoAdd> start_usb_hotplug(
     if (!usb.hotplug) return nullptr;
     UsbAutoAdd::Actions act;
     act.add = [&mgr, defaults](const std::string& uri) {
-        DeviceView v = mgr.add(DeviceConfig{uri, "", {}}, defaults());
+        DeviceView v = mgr.add(DeviceConfig::of_uri(uri), defaults());
         if (!v.warning.empty()) log::warn(v.name + ": " + v.warning);
         return v.name;
     };
@@ -129,9 +130,10 @@ Config effective_config(const CommandLine& cl) {
     if (cl.user_given) c.user = cl.user;
     if (!cl.devices.empty()) {
         c.devices.clear();
-        for (const auto& u : cl.devices) c.devices.push_back(DeviceConfig{u, "", {}});
+        for (const auto& u : cl.devices) c.devices.push_back(DeviceConfig::of_uri(u));
     }
     for (const auto& [k, v] : parse_params(cl.params)) c.estimator[k] = v;
+    check_device_mounts(c);  // a non-rotation stops the start (and a reload) here
     for (const auto& a : cl.gpsd_listen) {
         try {
             ipc::parse_host_port(a);

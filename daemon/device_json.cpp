@@ -20,6 +20,8 @@ nlohmann::json device_json(const DeviceView& v, const char* event) {
     if (!v.status.message.empty()) j["message"] = v.status.message;
     if (!v.warning.empty()) j["warning"] = v.warning;
     if (!v.stats.empty()) j["stats"] = v.stats;
+    if (!is_identity(v.mount.imu)) j["mount"] = v.mount.imu;
+    if (v.mount.mag != v.mount.imu) j["mag_mount"] = v.mount.mag;
     if (event) j["event"] = event;
     return j;
 }

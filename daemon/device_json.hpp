@@ -10,6 +10,7 @@
 
 #include "devices/control.hpp"
 #include "devices/device.hpp"
+#include "devices/mount.hpp"
 
 namespace imud {
 
@@ -27,6 +28,7 @@ struct DeviceView {
     std::map<std::string, std::uint64_t> stats;
     bool restored = false;  ///< estimator state came from the state directory
     std::string warning;    ///< a lasting problem (a bad state file), "" when none
+    Mount mount;            ///< sensor → body; shown as "mount"/"mag_mount" unless identity
 };
 
 /// One DEVICE object; `event` is "add", "remove", "state" or nullptr (inside DEVICES).

@@ -6,8 +6,11 @@
 
 #include <nlohmann/json.hpp>
 
+#include "daemon/mount_config.hpp"
 #include "devices/registry.hpp"
+#include "devices/units.hpp"
 #include "devices/uri.hpp"
+#include "estimator/quat.hpp"
 
 namespace imud {
 
@@ -15,6 +18,7 @@ struct DeviceManager::Slot {
     std::uint32_t id = 0;
     std::string name;
     DeviceConfig config;
+    Mount mount;  // sensor → body, applied before the estimator
     std::unique_ptr<Device> device;
     DeviceInfo info;
     DeviceStatus status;
@@ -126,6 +130,7 @@ DeviceView DeviceManager::add(const DeviceConfig& cfg,
     auto slot = std::make_unique<Slot>();
     slot->config = cfg;
     slot->device = std::move(device);
+    slot->mount = device_mount(cfg);
     for (const auto* overrides : {&defaults, &cfg.estimator})
         for (const auto& [k, v] : *overrides)
             if (auto err = est::set_param(slot->params, k, v))
@@ -252,6 +257,7 @@ DeviceView DeviceManager::view_locked(const Slot& s) const {
     v.stats = s.device->stats();
     v.restored = s.restored;
     v.warning = s.warning;
+    v.mount = s.mount;
     return v;
 }
 
@@ -346,8 +352,9 @@ void DeviceManager::park_locked(Slot& s, const Sample& smp) {
 }
 
 void DeviceManager::process_locked(
-    Slot& s, const Sample& smp,
+    Slot& s, const Sample& sensor,
     const std::function<void(const ipc::SampleReport&, double)>& publish) {
+    const Sample smp = s.mount.apply(sensor);  // everything from here on is in the body frame
     est::Input in;
     in.dt = s.have_last ? static_cast<double>(smp.t_ns - s.last_t_ns) * 1e-9 : 0.0;
     s.last_t_ns = smp.t_ns;
@@ -393,6 +400,10 @@ ipc::SampleReport DeviceManager::report_of(const Slot& s, const Sample& smp, con
     r.bias = to_array(out.bias);
     r.bias_sigma = out.bias_sigma;
     r.quat = {out.quat[0], out.quat[1], out.quat[2], out.quat[3]};
+    // Gravity removed in ENU: the specific force at rest is +g up.
+    const Eigen::Vector3d lin = est::quat_rotate(r.quat, est::vec(smp.acc));
+    r.lin_acc = {lin.x(), lin.y(), lin.z() - kStandardGravity};
+    r.has_lin_acc = in.has_acc;
     r.roll = out.roll;
     r.pitch = out.pitch;
     r.heading = out.heading;

@@ -1,6 +1,6 @@
 # Integration tests: the real imud and imuctl binaries, real sockets, real processes (Python 3).
 find_program(PYTHON3 NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
-foreach(t protocol lifecycle imuctl replay_equivalence serial hotplug hostile gpsd mqtt nmea)
+foreach(t protocol lifecycle imuctl replay_equivalence serial hotplug hostile gpsd mqtt nmea mount)
   add_test(NAME daemon_${t}
            COMMAND ${PYTHON3} -m unittest -v test_${t}
            WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
@@ -11,7 +11,7 @@ endforeach()
 
 # In-process units of the daemon: config parsing, the state store, the USB auto-add.
 add_executable(daemon_unit_tests config_test.cpp device_manager_test.cpp state_store_test.cpp
-               nmea_config_test.cpp
+               nmea_config_test.cpp mount_config_test.cpp
                usb_autoadd_test.cpp)
 target_link_libraries(daemon_unit_tests PRIVATE imud_daemon GTest::gtest_main)
 gtest_discover_tests(daemon_unit_tests DISCOVERY_TIMEOUT 30)

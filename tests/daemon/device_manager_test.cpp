@@ -69,7 +69,7 @@ TEST(DeviceManager, AnOpenInProgressBlocksNeitherListingsNorTheEstimator) {
     auto dev = std::make_unique<GatedDevice>(5);
     GatedDevice* gated = dev.get();
     auto added = std::async(std::launch::async, [&] {
-        return mgr.add(DeviceConfig{"gated:", "slow", {}}, {}, std::move(dev));
+        return mgr.add(DeviceConfig::of_uri("gated:", "slow"), {}, std::move(dev));
     });
     gated->wait_started();
 
@@ -106,12 +106,12 @@ TEST(DeviceManager, ANameReservedByAnOpenIsNotGivenTwice) {
     auto first = std::make_unique<GatedDevice>(0);
     GatedDevice* gated = first.get();
     auto added = std::async(std::launch::async, [&] {
-        return mgr.add(DeviceConfig{"gated:", "", {}}, {}, std::move(first));
+        return mgr.add(DeviceConfig::of_uri("gated:"), {}, std::move(first));
     });
     gated->wait_started();
     auto second = std::make_unique<GatedDevice>(0);
     second->open_gate();
-    const DeviceView v2 = mgr.add(DeviceConfig{"gated:", "", {}}, {}, std::move(second));
+    const DeviceView v2 = mgr.add(DeviceConfig::of_uri("gated:"), {}, std::move(second));
     gated->open_gate();
     const DeviceView v1 = added.get();
     EXPECT_NE(v1.name, v2.name);
@@ -122,7 +122,7 @@ TEST(DeviceManager, EmptyNameMatchesNoDevice) {
     DeviceManager mgr(queue, nullptr, {});
     auto dev = std::make_unique<GatedDevice>(0);
     dev->open_gate();
-    mgr.add(DeviceConfig{"gated:", "", {}}, {}, std::move(dev));  // its path is ""
+    mgr.add(DeviceConfig::of_uri("gated:"), {}, std::move(dev));  // its path is ""
     EXPECT_FALSE(mgr.find(""));
     EXPECT_FALSE(mgr.remove(""));
     EXPECT_EQ(mgr.list().size(), 1u);
