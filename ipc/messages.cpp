@@ -78,6 +78,7 @@ using AxisKeys = std::array<std::string_view, 3>;
 constexpr AxisKeys kAccKeys{"acc_x", "acc_y", "acc_z"};
 constexpr AxisKeys kGyroKeys{"gyro_x", "gyro_y", "gyro_z"};
 constexpr AxisKeys kMagKeys{"mag_x", "mag_y", "mag_z"};
+constexpr AxisKeys kLinAccKeys{"lin_acc_x", "lin_acc_y", "lin_acc_z"};
 
 void append_vec_fields(std::string& out, const AxisKeys& keys, const std::array<double, 3>& v,
                        double scale) {
@@ -95,13 +96,14 @@ void append_head(std::string& out, const char* cls, const SampleReport& r) {
     append_int(out, r.t_ns);
 }
 
-void append_imu(std::string& out, const SampleReport& r, bool corrected) {
+void append_imu(std::string& out, const SampleReport& r, bool corrected, bool lin_acc = false) {
     append_head(out, "IMU", r);
     out += corrected ? ",\"kind\":\"corrected\"" : ",\"kind\":\"raw\"";
     append_vec_fields(out, kAccKeys, r.acc, 1.0);
     append_vec_fields(out, kGyroKeys, corrected ? r.gyro_corrected : r.gyro, kDeg);
     if (r.has_mag) append_vec_fields(out, kMagKeys, r.mag, 1.0);
     if (r.has_temp) append_num_field(out, "temp", r.temp_c);
+    if (lin_acc && r.has_lin_acc) append_vec_fields(out, kLinAccKeys, r.lin_acc, 1.0);
     out += "}\n";
 }
 
@@ -158,6 +160,7 @@ const char* stream_name(Stream s) {
         case Stream::corrected: return "corrected";
         case Stream::attitude: return "attitude";
         case Stream::bias: return "bias";
+        case Stream::corrected_lin_acc: return "lin_acc";
     }
     return "?";
 }
@@ -215,6 +218,7 @@ void encode_to(std::string& out, const SampleReport& r, Stream s) {
         case Stream::corrected: append_imu(out, r, true); break;
         case Stream::attitude: append_att(out, r); break;
         case Stream::bias: append_bias(out, r); break;
+        case Stream::corrected_lin_acc: append_imu(out, r, true, true); break;
     }
 }
 

@@ -34,7 +34,10 @@ struct SampleReport {
     std::array<double, 3> gyro_corrected{}, bias{};  ///< [rad/s]
     double bias_sigma = 0;                           ///< [rad/s], 1 sigma of the bias estimate
     std::array<double, 4> quat{1, 0, 0, 0};          ///< w,x,y,z, sensor→ENU
-    double roll = 0, pitch = 0, heading = 0;         ///< [rad]
+    /// Linear acceleration [m/s²] in ENU: acc rotated by quat, minus g on up (sent on request).
+    std::array<double, 3> lin_acc{};
+    bool has_lin_acc = false;                 ///< lin_acc holds a value (the sample had acc)
+    double roll = 0, pitch = 0, heading = 0;  ///< [rad]
     bool stationary = false, mag_disturbed = false;
     /// The heading is referenced to magnetic north (fresh, trusted magnetometer readings); when
     /// false it is dead reckoning or never referenced, and outputs that promise a referenced
@@ -44,10 +47,18 @@ struct SampleReport {
 };
 
 /// The output streams a client can WATCH; the values are bits so sets fit in one byte.
-enum class Stream : std::uint8_t { raw = 1, corrected = 2, attitude = 4, bias = 8 };
-inline constexpr std::array<Stream, 4> kAllStreams{Stream::raw, Stream::corrected, Stream::attitude,
-                                                   Stream::bias};
-/// "raw", "corrected", "attitude", "bias" (the WATCH keys).
+/// `corrected_lin_acc` is the corrected IMU line with lin_acc_x..z added: its own line, so
+/// the server encodes it once for the clients that asked and the others keep the short one.
+enum class Stream : std::uint8_t {
+    raw = 1,
+    corrected = 2,
+    attitude = 4,
+    bias = 8,
+    corrected_lin_acc = 16
+};
+inline constexpr std::array<Stream, 5> kAllStreams{Stream::raw, Stream::corrected, Stream::attitude,
+                                                   Stream::bias, Stream::corrected_lin_acc};
+/// "raw", "corrected", "attitude", "bias", "lin_acc" (the WATCH keys).
 const char* stream_name(Stream s);
 
 /// One line for one stream: IMU (kind raw or corrected), ATT or BIAS.

@@ -21,7 +21,8 @@ std::optional<double> as_number(const nlohmann::json& j) {
 bool WatchSpec::has(Stream s) const {
     switch (s) {
         case Stream::raw: return raw;
-        case Stream::corrected: return corrected;
+        case Stream::corrected: return corrected && !lin_acc;
+        case Stream::corrected_lin_acc: return corrected && lin_acc;
         case Stream::attitude: return attitude;
         case Stream::bias: return bias;
     }
@@ -56,6 +57,8 @@ std::variant<WatchSpec, std::string> apply_watch(
             flag = &w.attitude;
         else if (key == "bias")
             flag = &w.bias;
+        else if (key == "lin_acc")
+            flag = &w.lin_acc;
         if (flag != nullptr) {
             if (!value.is_boolean()) {
                 return "WATCH: \"" + key + "\" must be true or false, got " + value.dump();
@@ -86,7 +89,8 @@ std::variant<WatchSpec, std::string> apply_watch(
             if (value != "WATCH") return "WATCH: \"class\" must be \"WATCH\" if given";
         } else {
             return "WATCH: unknown key \"" + key +
-                   "\" (known: enable, device, raw, corrected, attitude, bias, rate, decimate)";
+                   "\" (known: enable, device, raw, corrected, attitude, bias, lin_acc, rate, "
+                   "decimate)";
         }
     }
     if (!w.device.empty() && device_known && !device_known(w.device)) {
@@ -102,11 +106,14 @@ std::string encode_watch(const WatchSpec& w) {
         out += ",\"device\":";
         append_json_string(out, w.device);
     }
-    for (Stream s : kAllStreams) {
+    // The flags as given (has() folds lin_acc into which corrected line is sent).
+    for (const auto& [key, on] : {std::pair{"raw", w.raw}, std::pair{"corrected", w.corrected},
+                                  std::pair{"attitude", w.attitude}, std::pair{"bias", w.bias},
+                                  std::pair{"lin_acc", w.lin_acc}}) {
         out += ",\"";
-        out += stream_name(s);
+        out += key;
         out += "\":";
-        out += w.has(s) ? "true" : "false";
+        out += on ? "true" : "false";
     }
     if (w.rate_hz > 0) {
         out += ",\"rate\":";

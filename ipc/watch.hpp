@@ -21,12 +21,15 @@ struct WatchSpec {
     bool corrected = true;       ///< IMU kind "corrected" (gyro minus estimated bias)
     bool attitude = true;        ///< ATT
     bool bias = false;           ///< BIAS
+    bool lin_acc = false;        ///< the corrected IMU line carries lin_acc_x..z
     double rate_hz = 0;          ///< at most this many samples/s per device; 0 = every sample
     std::uint32_t decimate = 1;  ///< every N-th sample (used when rate_hz == 0); >= 1
     /// Flags a dialect keeps for its WATCH reply and the server does not read (gpsd's "json",
     /// "nmea", ...: ipc/gpsd/gpsd_dialect.cpp).
     std::uint32_t dialect_flags = 0;
 
+    /// Whether this client's lines include stream `s` (corrected with lin_acc is
+    /// Stream::corrected_lin_acc, and then not Stream::corrected).
     bool has(Stream s) const;
     /// The streams as a bit set (Stream values or-ed).
     std::uint8_t stream_bits() const;

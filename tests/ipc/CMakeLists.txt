@@ -3,6 +3,7 @@ add_executable(ipc_tests
   test_request.cpp
   test_messages.cpp
   test_watch.cpp
+  test_lin_acc.cpp
   test_paths.cpp
   test_client.cpp
   test_server.cpp
