@@ -1,11 +1,13 @@
 // Fuzz target uri: DeviceUri::parse, its documented round trip (parse(str()) gives the same
-// fields), the typed accessors, and each backend's pure URI -> config step (no device is
-// opened). Only UriError may come out.
+// fields), the typed accessors, the mount keys of every scheme (a mount that is taken is a
+// rotation), and each backend's pure URI -> config step (no device is opened). Only UriError
+// may come out.
 #include "devices/uri.hpp"
 
 #include <string>
 
 #include "devices/busdev/bus_device.hpp"
+#include "devices/common_keys.hpp"
 #include "devices/hid/hid_device.hpp"
 #include "devices/iio/iio_device.hpp"
 #include "devices/replay/replay_device.hpp"
@@ -34,6 +36,15 @@ void accessors(const imud::DeviceUri& u) {
     try {
         u.require_known_keys({"rate", "seed"});
     } catch (const imud::UriError&) {
+    }
+}
+
+void mounts(const imud::DeviceUri& u) {
+    for (auto read : {imud::uri_mount, imud::uri_mag_mount}) {
+        try {
+            if (const auto m = read(u)) FUZZ_CHECK(!imud::rotation_problem(*m));
+        } catch (const imud::UriError&) {
+        }
     }
 }
 
@@ -73,6 +84,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     FUZZ_CHECK(again.query == u.query);
     FUZZ_CHECK(again.str() == u.str());
     accessors(u);
-    backend(u);
+    mounts(u);
+    backend(imud::without_common_keys(u));
     return 0;
 }
