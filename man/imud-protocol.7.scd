@@ -171,6 +171,12 @@ their current value (the initial values are in the *Default* column), so
 :  -
 :  false
 :  *BIAS* objects
+|  lin_acc
+:  No
+:  boolean
+:  -
+:  false
+:  the corrected *IMU* objects also carry *lin_acc_x*, *lin_acc_y*, *lin_acc_z* (gravity removed, ENU); only for this client
 |  rate
 :  No
 :  number
@@ -205,7 +211,7 @@ when set; *rate* or *decimate*), followed by a *DEVICES* object.
 ```
 ?WATCH={"enable":true,"raw":true,"rate":50};
 {"class":"WATCH","enable":true,"raw":true,"corrected":true,
- "attitude":true,"bias":false,"rate":50}
+ "attitude":true,"bias":false,"lin_acc":false,"rate":50}
 {"class":"DEVICES","devices":[...]}
 {"class":"IMU","device":"sim0","seq":0,"t_ns":81234567890,
  "kind":"raw",...}
@@ -438,17 +444,17 @@ overlap.
 :  Yes
 :  string
 :  -
-:  "raw" (as measured) or "corrected" (gyro minus the estimated bias)
+:  "raw" (not bias-corrected) or "corrected" (gyro minus the estimated bias); both are in the body frame, after the device's *mount* (*imud.conf*(5))
 |  acc_x, acc_y, acc_z
 :  Yes\*
 :  number
 :  m/s^2
-:  specific force along the sensor's x, y, z axes
+:  specific force along the body's x (right), y (forward), z (up) axes: the sensor's own axes when the mount is the identity
 |  gyro_x, gyro_y, gyro_z
 :  Yes\*
 :  number
 :  deg/s
-:  angular rate about the sensor's x, y, z axes
+:  angular rate about the body's x, y, z axes
 |  mag_x, mag_y, mag_z
 :  No
 :  number
@@ -459,6 +465,11 @@ overlap.
 :  number
 :  degC
 :  sensor temperature, when the device reports one
+|  lin_acc_x, lin_acc_y, lin_acc_z
+:  No
+:  number
+:  m/s^2
+:  linear acceleration in East-North-Up: the specific force rotated by the attitude (*ATT*'s *quat*) minus 9.80665 on up, so about 0 at rest; kind corrected only, for clients that asked with *?WATCH={"lin_acc":true}*; as good as the attitude (1° of tilt error leaves 0.17 m/s^2)
 
 ```
 {"class":"IMU","device":"sim0","seq":1234,"t_ns":81234567890,
@@ -795,6 +806,16 @@ state.
 :  object
 :  -
 :  the backend's counters, integers (sim: samples, wakeups; replay: samples, lines_bad, loops)
+|  mount
+:  No
+:  array
+:  -
+:  the rotation sensor → body, three rows of three numbers, when it is not the identity (*imud.conf*(5))
+|  mag_mount
+:  No
+:  array
+:  -
+:  the magnetometer's, when it differs from *mount*
 |  event
 :  No
 :  string
@@ -893,7 +914,7 @@ $ socat - UNIX-CONNECT:/run/imud/imud.sock
 ?WATCH={"enable":true,"corrected":false,"bias":true,"rate":1}
 {"class":"WATCH","enable":true,"raw":false,"corrected":false,
  "attitude":true,
- "bias":true,"rate":1}
+ "bias":true,"lin_acc":false,"rate":1}
 {"class":"DEVICES","devices":[{"class":"DEVICE","path":"sim0",...}]}
 {"class":"ATT","device":"sim0","seq":3000,"t_ns":...,"heading":12.5,
  ...}

@@ -321,6 +321,14 @@ the scheme numbered from 0 (*sim0*, *sim1*, ...). A name already taken gets
 description of each backend (every key, its range, the controls and the
 counters) is in _docs/devices.md_ of the source.
 
+Every scheme also takes *mount=* and *mag_mount=*: the rotation from the
+sensor's (or the magnetometer's) axes to the body frame (x right, y forward, z
+up), a preset such as *rot-z-90* or *upside-down*, or nine numbers
+_r11_,_r12_,...,_r33_ (row-major). It is applied to every sample before the
+estimator, after the backend's own alignment (an *iio:* mount_matrix). A
+matrix that is not a rotation is an error naming the device and the matrix;
+imud then does not start. The presets and the frame are in *imud.conf*(5).
+
 *sim:*[*?*_key_*=*_value_...]
 	A deterministic simulated 9-axis MEMS IMU with ground truth: the same
 	seed and options give the same samples. Keys (default): *rate* (1000 Hz,

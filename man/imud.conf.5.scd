@@ -112,6 +112,33 @@ Each *[[device]]* table opens one device at start.
 	numbered from 0 (*sim0*, *sim1*, ...). A name already taken gets "#2",
 	"#3", ... appended (a name ending in 0 counts up instead).
 
+*mount* = _matrix_ | _string_
+	How the sensor sits in the body (vehicle) frame: the rotation *M* from
+	the sensor's axes to the body's, row-major, v_body = M · v_sensor (column
+	_j_ is where sensor axis _j_ points). Either three rows,
+	*[[r11, r12, r13], [r21, r22, r23], [r31, r32, r33]]*, or a string: a
+	preset (below) or nine numbers "r11,r12,...,r33". Applied to the
+	accelerometer, the gyroscope and the magnetometer before the estimator, so
+	every output (raw IMU lines included, ATT, BIAS, NMEA, MQTT) is in the body
+	frame. It comes after what the backend already did: an *iio:* device's
+	kernel *mount_matrix* and a chip driver's magnetometer alignment (the
+	MPU-9250's AK8963 axes are turned onto the accelerometer's) are applied
+	first. The same key exists in the URI, *mount=* (a preset or the nine
+	numbers), for every scheme; giving it in both places is an error.
+	Default: *identity*.
+
+	The matrix must be a rotation: orthonormal with determinant +1, each to
+	1e-3 (so three decimals, 0.7071, are enough). Anything else (a scaled
+	matrix, a reflection, a wrong count, NaN) is an error naming the device
+	and the matrix: imud does not start, a reload is refused, an *?ADD* is
+	answered with ERROR.
+
+*mag_mount* = _matrix_ | _string_
+	The same for the magnetometer alone, for boards whose magnetometer axes
+	differ from the accelerometer's and that the driver does not already
+	align (or aligns wrongly). It replaces *mount* for the magnetometer; it
+	does not compose with it. Default: the *mount*. URI key: *mag_mount=*.
+
 *[device.estimator]*
 	Estimator parameters for this device only. They override the top-level
 	*[estimator]* table and *--param*. The table belongs to the *[[device]]*
@@ -121,6 +148,43 @@ The order of precedence for a device's estimator is therefore: built-in
 default, then the top-level *[estimator]* table, then *--param*, then the
 device's own *[device.estimator]* table. *rate_hz* is set from the device's
 nominal rate before any of them.
+
+# BODY FRAME AND MOUNT PRESETS
+
+imud's body frame is that of its estimator: *x right, y forward, z up*. At
+the identity attitude x points east, y north and z up, and the heading (0 =
+north, clockwise) is the direction of the body's +y axis. Roll is about y,
+pitch about x. A sensor whose axes are printed differently on the board is
+turned into this frame with *mount*. The presets (the name as a string, in
+the file or the URI):
+
+[[ *preset*
+:< *where the sensor's axes point in the body frame*
+|  *identity*
+:  x right, y forward, z up (the body frame itself)
+|  *x-forward-z-up*
+:  x forward, y left, z up (ROS's FLU; the same matrix as *rot-z-90*)
+|  *x-forward-z-down*
+:  x forward, y right, z down (aviation's FRD)
+|  *upside-down*
+:  x left, y forward, z down: the board flipped about its forward axis (= *rot-y-180*)
+|  *rot-x-90*, *rot-x-180*, *rot-x-270*
+:  the sensor turned by that angle about the body's x axis (right-hand rule)
+|  *rot-y-90*, *rot-y-180*, *rot-y-270*
+:  the same about y
+|  *rot-z-90*, *rot-z-180*, *rot-z-270*
+:  the same about z (the vertical): *rot-z-90* is the sensor turned 90°
+   counter-clockwise seen from above, and the heading reads 90° more than the
+   sensor's own (sensor x is forward)
+
+For example *rot-z-90* is [[0, -1, 0], [1, 0, 0], [0, 0, 1]]: sensor x goes to
+body +y (forward), sensor y to body -x (left).
+
+A changed *mount* of a running device takes effect when the device is opened
+again (*imuctl remove* and *add*, or a restart); a *mount=* in the URI
+changes the URI, so a reload reopens it. The saved estimator state (its gyro
+bias is in the body frame) is kept; after turning a mount, *imuctl reset*
+the device if the bias was already learned.
 
 # THE [usb] TABLE
 
@@ -553,6 +617,12 @@ imud.conf:1:19: key 'save_interval_s': expected a number
 imud.conf:1:1: key 'device[0]': missing 'uri'
 imud.conf:4:8: key 'device[0].estimator.method': parameter 'method':
     unknown method 'magic' (none, static, paper, hybrid)
+imud.conf:3:9: key 'device[0].mount': [[2,0,0],[0,1,0],[0,0,1]] is not
+    a rotation (orthonormal with determinant +1, to 1e-3): row 1 has
+    length 2, not 1
+device desk (sim:?mount=1,0,0,0,1,0,0,0,-1): bad device URI
+    'sim:?mount=1,0,0,0,1,0,0,0,-1': mount: [[1,0,0],[0,1,0],[0,0,-1]]
+    is not a rotation (...): determinant -1 (a reflection), not +1
 ```
 
 (Each message is one line; they are broken here for the page.)
@@ -601,6 +671,7 @@ name = "sim0"
 [[device]]
 uri = "replay:/var/log/imu/desk.csv?speed=1&loop=1"
 name = "desk"
+mount = "x-forward-z-up"
 [device.estimator]
 method = "static"
 static_end = 30
