@@ -413,7 +413,7 @@ class Client:
 
     def watch(self, device: Optional[str] = None, streams: Iterable[str] = ("attitude",),
               rate: Optional[float] = None, decimate: Optional[int] = None,
-              timeout: Timeout = _CLIENT_TIMEOUT) -> "Watch":
+              timeout: Timeout = _CLIENT_TIMEOUT, lin_acc: bool = False) -> "Watch":
         """Starts streaming (``?WATCH``) and returns the :class:`Watch`, an iterator of the
         objects that arrive.
 
@@ -423,7 +423,8 @@ class Client:
         others are switched off. ``rate``: at most this many samples per second per device
         (Hz); ``decimate``: every N-th sample; neither: every sample. ``timeout``: how long
         the iterator waits for each object before raising :class:`imud.TimeoutError`
-        (default: the client's; ``None``: forever).
+        (default: the client's; ``None``: forever). ``lin_acc``: the corrected IMU objects
+        also carry ``lin_acc_x/y/z`` (m/s², gravity removed, East-North-Up).
 
         Each call replaces the watch of this connection completely (the protocol keeps
         attributes not given; this method gives them all). Objects of an earlier watch that
@@ -438,6 +439,7 @@ class Client:
         args: Dict[str, Any] = {"enable": True, "device": device or ""}
         for s in STREAMS:
             args[s] = s in wanted
+        args["lin_acc"] = bool(lin_acc)
         if rate is not None:
             args["rate"] = rate
         if decimate is not None:

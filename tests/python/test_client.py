@@ -248,6 +248,19 @@ class DaemonClientTest(DaemonTest):
             self.assertEqual(o["seq"] % 10, 0, o)
         self.assertEqual([b["seq"] - a["seq"] for a, b in zip(objs, objs[1:])], [10] * 5)
 
+    def test_watch_lin_acc_adds_linear_acceleration_to_corrected(self):
+        d = self.daemon(devices=[SIM])
+        c = self.client(d)
+        w = c.watch(streams=["corrected"], lin_acc=True)
+        self.assertTrue(w.settings["lin_acc"])
+        for o in first(w, 5, is_stream):
+            self.assertEqual(o["kind"], "corrected")
+            self.assertIsInstance(o["lin_acc_z"], (int, float))
+        w = c.watch(streams=["corrected"])
+        self.assertFalse(w.settings["lin_acc"])
+        for o in first(w, 5, is_stream):
+            self.assertNotIn("lin_acc_z", o)
+
     def test_watch_all_streams_and_a_new_watch_replaces_the_old(self):
         d = self.daemon(devices=[SIM])
         c = self.client(d)
