@@ -152,7 +152,7 @@ their current value (the initial values are in the *Default* column), so
 :  boolean
 :  -
 :  false
-:  *IMU* objects with "kind":"raw" (as measured)
+:  *IMU* objects with "kind":"raw" (as measured, not bias-corrected; turned by the device's mount)
 |  corrected
 :  No
 :  boolean
@@ -469,7 +469,7 @@ overlap.
 :  No
 :  number
 :  m/s^2
-:  linear acceleration in East-North-Up: the specific force rotated by the attitude (*ATT*'s *quat*) minus 9.80665 on up, so about 0 at rest; kind corrected only, for clients that asked with *?WATCH={"lin_acc":true}*; as good as the attitude (1° of tilt error leaves 0.17 m/s^2)
+:  linear acceleration in East-North-Up: the specific force rotated by the attitude (*ATT*'s *quat*) minus 9.80665 on up, so about 0 at rest; kind corrected only, for clients that asked with *?WATCH={"lin_acc":true}*; as good as the attitude (1 deg of tilt error leaves 0.17 m/s^2)
 
 ```
 {"class":"IMU","device":"sim0","seq":1234,"t_ns":81234567890,

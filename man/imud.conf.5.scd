@@ -114,7 +114,7 @@ Each *[[device]]* table opens one device at start.
 
 *mount* = _matrix_ | _string_
 	How the sensor sits in the body (vehicle) frame: the rotation *M* from
-	the sensor's axes to the body's, row-major, v_body = M · v_sensor (column
+	the sensor's axes to the body's, row-major, v_body = M v_sensor (column
 	_j_ is where sensor axis _j_ points). Either three rows,
 	*[[r11, r12, r13], [r21, r22, r23], [r31, r32, r33]]*, or a string: a
 	preset (below) or nine numbers "r11,r12,...,r33". Applied to the
@@ -153,8 +153,7 @@ nominal rate before any of them.
 
 imud's body frame is that of its estimator: *x right, y forward, z up*. At
 the identity attitude x points east, y north and z up, and the heading (0 =
-north, clockwise) is the direction of the body's +y axis. Roll is about y,
-pitch about x. A sensor whose axes are printed differently on the board is
+north, clockwise) is the direction of the body's +y axis. A sensor whose axes are printed differently on the board is
 turned into this frame with *mount*. The presets (the name as a string, in
 the file or the URI):
 
@@ -173,8 +172,8 @@ the file or the URI):
 |  *rot-y-90*, *rot-y-180*, *rot-y-270*
 :  the same about y
 |  *rot-z-90*, *rot-z-180*, *rot-z-270*
-:  the same about z (the vertical): *rot-z-90* is the sensor turned 90°
-   counter-clockwise seen from above, and the heading reads 90° more than the
+:  the same about z (the vertical): *rot-z-90* is the sensor turned 90 deg
+   counter-clockwise seen from above, and the heading reads 90 deg more than the
    sensor's own (sensor x is forward)
 
 For example *rot-z-90* is [[0, -1, 0], [1, 0, 0], [0, 0, 1]]: sensor x goes to
