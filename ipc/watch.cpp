@@ -108,13 +108,14 @@ std::string encode_watch(const WatchSpec& w) {
     }
     // The flags as given (has() folds lin_acc into which corrected line is sent).
     for (const auto& [key, on] : {std::pair{"raw", w.raw}, std::pair{"corrected", w.corrected},
-                                  std::pair{"attitude", w.attitude}, std::pair{"bias", w.bias},
-                                  std::pair{"lin_acc", w.lin_acc}}) {
+                                  std::pair{"attitude", w.attitude}, std::pair{"bias", w.bias}}) {
         out += ",\"";
         out += key;
         out += "\":";
         out += on ? "true" : "false";
     }
+    // Only when on: the reply stays as it was for every client that does not use it.
+    if (w.lin_acc) out += ",\"lin_acc\":true";
     if (w.rate_hz > 0) {
         out += ",\"rate\":";
         append_json_number(out, w.rate_hz);

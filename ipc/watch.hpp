@@ -43,7 +43,7 @@ std::variant<WatchSpec, std::string> apply_watch(
     const nlohmann::json& args, const WatchSpec& current,
     const std::function<bool(const std::string&)>& device_known = {});
 
-/// The WATCH object in force, every key filled in, as one line.
+/// The WATCH object in force, every key filled in (lin_acc only when true), as one line.
 std::string encode_watch(const WatchSpec& w);
 
 /// The decimation factor for a device running at `device_rate_hz` (<= 0: unknown → 1).

@@ -206,12 +206,13 @@ N, see the same samples. An unknown device, an unknown attribute, a wrong type
 was.
 
 Reply: the *WATCH* object now in force, with every attribute (*device* only
-when set; *rate* or *decimate*), followed by a *DEVICES* object.
+when set; *lin_acc* only when true; *rate* or *decimate*), followed by a
+*DEVICES* object.
 
 ```
 ?WATCH={"enable":true,"raw":true,"rate":50};
 {"class":"WATCH","enable":true,"raw":true,"corrected":true,
- "attitude":true,"bias":false,"lin_acc":false,"rate":50}
+ "attitude":true,"bias":false,"rate":50}
 {"class":"DEVICES","devices":[...]}
 {"class":"IMU","device":"sim0","seq":0,"t_ns":81234567890,
  "kind":"raw",...}
@@ -914,7 +915,7 @@ $ socat - UNIX-CONNECT:/run/imud/imud.sock
 ?WATCH={"enable":true,"corrected":false,"bias":true,"rate":1}
 {"class":"WATCH","enable":true,"raw":false,"corrected":false,
  "attitude":true,
- "bias":true,"lin_acc":false,"rate":1}
+ "bias":true,"rate":1}
 {"class":"DEVICES","devices":[{"class":"DEVICE","path":"sim0",...}]}
 {"class":"ATT","device":"sim0","seq":3000,"t_ns":...,"heading":12.5,
  ...}

@@ -111,7 +111,7 @@ class MountTest(DaemonTest):
         self.assertTrue(w["lin_acc"])
         plain = self.client(d)
         w = plain.request('?WATCH={"enable":true,"corrected":true,"attitude":false};', "WATCH")
-        self.assertFalse(w["lin_acc"])
+        self.assertNotIn("lin_acc", w)
         recent = []
 
         def at_rest():

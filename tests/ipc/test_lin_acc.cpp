@@ -53,7 +53,8 @@ TEST(LinAcc, WatchPicksOneCorrectedLine) {
     const auto j = nlohmann::json::parse(encode_watch(asks));
     EXPECT_EQ(j.at("corrected"), true);
     EXPECT_EQ(j.at("lin_acc"), true);
-    EXPECT_EQ(nlohmann::json::parse(encode_watch(plain)).at("lin_acc"), false);
+    EXPECT_FALSE(nlohmann::json::parse(encode_watch(plain)).contains("lin_acc"))
+        << "the reply of a client that does not use it is unchanged";
     EXPECT_EQ(watch(encode_watch(asks).c_str()).stream_bits(), asks.stream_bits());
     auto bad = apply_watch(nlohmann::json::parse(R"({"lin_acc":1})"), WatchSpec{});
     ASSERT_TRUE(std::holds_alternative<std::string>(bad));

@@ -257,7 +257,7 @@ class DaemonClientTest(DaemonTest):
             self.assertEqual(o["kind"], "corrected")
             self.assertIsInstance(o["lin_acc_z"], (int, float))
         w = c.watch(streams=["corrected"])
-        self.assertFalse(w.settings["lin_acc"])
+        self.assertFalse(w.settings.get("lin_acc", False))
         for o in first(w, 5, is_stream):
             self.assertNotIn("lin_acc_z", o)
 
