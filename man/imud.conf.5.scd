@@ -136,8 +136,13 @@ Each *[[device]]* table opens one device at start.
 *mag_mount* = _matrix_ | _string_
 	The same for the magnetometer alone, for boards whose magnetometer axes
 	differ from the accelerometer's and that the driver does not already
-	align (or aligns wrongly). It replaces *mount* for the magnetometer; it
-	does not compose with it. Default: the *mount*. URI key: *mag_mount=*.
+	align (or aligns wrongly): the rotation from the magnetometer's axes, as
+	the backend delivers them, to the body frame. It replaces *mount* for the
+	magnetometer; it does not compose with it, so a magnetometer that is
+	only off by a turn _C_ from the accelerometer takes *mag_mount* = *mount*
+	times _C_. The MPU-9250's AK8963 (*i2c:*, *spi:*) already arrives on the
+	accelerometer's axes and needs none. Default: the *mount*. URI key:
+	*mag_mount=*.
 
 *[device.estimator]*
 	Estimator parameters for this device only. They override the top-level
