@@ -11,7 +11,7 @@ endforeach()
 
 # In-process units of the daemon: config parsing, the state store, the USB auto-add.
 add_executable(daemon_unit_tests config_test.cpp device_manager_test.cpp state_store_test.cpp
-               nmea_config_test.cpp mount_config_test.cpp
+               nmea_config_test.cpp mount_config_test.cpp device_mount_test.cpp
                usb_autoadd_test.cpp)
 target_link_libraries(daemon_unit_tests PRIVATE imud_daemon GTest::gtest_main)
 gtest_discover_tests(daemon_unit_tests DISCOVERY_TIMEOUT 30)
