@@ -27,8 +27,9 @@ struct DeviceConfig {
     std::string uri;
     std::string name;  ///< "" = derived from the URI
     std::map<std::string, std::string>
-        estimator;              ///< parameter overrides, by est::param_table() name
-    std::optional<Mat3> mount;  ///< sensor → body rotation (else the URI's mount=, else identity)
+        estimator;  ///< parameter overrides, by est::param_table() name
+
+    std::optional<Mat3> mount;      ///< sensor → body (else the URI's mount=, else identity)
     std::optional<Mat3> mag_mount;  ///< the magnetometer's, when its axes differ (else mount)
 
     /// A device given by its URI alone (--device, hotplug), the rest at their defaults.

@@ -34,16 +34,17 @@ struct SampleReport {
     std::array<double, 3> gyro_corrected{}, bias{};  ///< [rad/s]
     double bias_sigma = 0;                           ///< [rad/s], 1 sigma of the bias estimate
     std::array<double, 4> quat{1, 0, 0, 0};          ///< w,x,y,z, sensor→ENU
-    /// Linear acceleration [m/s²] in ENU: acc rotated by quat, minus g on up (sent on request).
-    std::array<double, 3> lin_acc{};
-    bool has_lin_acc = false;                 ///< lin_acc holds a value (the sample had acc)
-    double roll = 0, pitch = 0, heading = 0;  ///< [rad]
+    double roll = 0, pitch = 0, heading = 0;         ///< [rad]
     bool stationary = false, mag_disturbed = false;
     /// The heading is referenced to magnetic north (fresh, trusted magnetometer readings); when
     /// false it is dead reckoning or never referenced, and outputs that promise a referenced
     /// heading (NMEA HDM/HDG, gpsd's) leave it out.
     bool heading_referenced = false;
     std::string method;  ///< bias method name ("" = not sent)
+
+    /// Linear acceleration [m/s²] in ENU: acc rotated by quat, minus g on up (sent on request).
+    std::array<double, 3> lin_acc{};
+    bool has_lin_acc = false;  ///< lin_acc holds a value (the sample had acc)
 };
 
 /// The output streams a client can WATCH; the values are bits so sets fit in one byte.
