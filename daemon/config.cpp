@@ -15,6 +15,7 @@
 #include <toml++/toml.h>
 
 #include "daemon/config_values.hpp"
+#include "daemon/mount_config.hpp"
 #include "devices/format_number.hpp"
 #include "estimator/params.hpp"
 
@@ -136,7 +137,8 @@ Config parse_config(const std::string& text, const std::string& source) {
             std::string key = "device[" + std::to_string(i) + "]";
             const toml::table* dt = dn.as_table();
             if (!dt) fail(source, dn, key, "expected a table");
-            check_keys(source, *dt, key + ".", {"uri", "name", "estimator", "declination"});
+            check_keys(source, *dt, key + ".",
+                       {"uri", "name", "estimator", "declination", "mount", "mag_mount"});
             DeviceConfig d;
             const toml::node* u = dt->get("uri");
             if (!u) fail(source, dn, key, "missing 'uri'");
@@ -146,6 +148,9 @@ Config parse_config(const std::string& text, const std::string& source) {
                 d.estimator = parse_estimator(source, *e, key + ".estimator");
             if (auto* dc = dt->get("declination"))
                 d.declination_deg = get_number(source, *dc, key + ".declination", -180, 180);
+            if (auto* m = dt->get("mount")) d.mount = parse_mount_value(source, *m, key + ".mount");
+            if (auto* m = dt->get("mag_mount"))
+                d.mag_mount = parse_mount_value(source, *m, key + ".mag_mount");
             c.devices.push_back(std::move(d));
         }
     }

@@ -61,13 +61,25 @@ struct SampleReport {
         return heading_ref == HeadingRef::magnetic || heading_ref == HeadingRef::true_north;
     }
     std::string method;  ///< bias method name ("" = not sent)
+
+    /// Linear acceleration [m/s²] in ENU: acc rotated by quat, minus g on up (sent on request).
+    std::array<double, 3> lin_acc{};
+    bool has_lin_acc = false;  ///< lin_acc holds a value (the sample had acc)
 };
 
 /// The output streams a client can WATCH; the values are bits so sets fit in one byte.
-enum class Stream : std::uint8_t { raw = 1, corrected = 2, attitude = 4, bias = 8 };
-inline constexpr std::array<Stream, 4> kAllStreams{Stream::raw, Stream::corrected, Stream::attitude,
-                                                   Stream::bias};
-/// "raw", "corrected", "attitude", "bias" (the WATCH keys).
+/// `corrected_lin_acc` is the corrected IMU line with lin_acc_x..z added: its own line, so
+/// the server encodes it once for the clients that asked and the others keep the short one.
+enum class Stream : std::uint8_t {
+    raw = 1,
+    corrected = 2,
+    attitude = 4,
+    bias = 8,
+    corrected_lin_acc = 16
+};
+inline constexpr std::array<Stream, 5> kAllStreams{Stream::raw, Stream::corrected, Stream::attitude,
+                                                   Stream::bias, Stream::corrected_lin_acc};
+/// "raw", "corrected", "attitude", "bias", "lin_acc" (the WATCH keys).
 const char* stream_name(Stream s);
 
 /// One line for one stream: IMU (kind raw or corrected), ATT or BIAS.

@@ -154,7 +154,7 @@ their current value (the initial values are in the *Default* column), so
 :  boolean
 :  -
 :  false
-:  *IMU* objects with "kind":"raw" (as measured)
+:  *IMU* objects with "kind":"raw" (as measured, not bias-corrected; turned by the device's mount)
 |  corrected
 :  No
 :  boolean
@@ -173,6 +173,12 @@ their current value (the initial values are in the *Default* column), so
 :  -
 :  false
 :  *BIAS* objects
+|  lin_acc
+:  No
+:  boolean
+:  -
+:  false
+:  the corrected *IMU* objects also carry *lin_acc_x*, *lin_acc_y*, *lin_acc_z* (gravity removed, ENU); only for this client
 |  rate
 :  No
 :  number
@@ -202,7 +208,8 @@ N, see the same samples. An unknown device, an unknown attribute, a wrong type
 was.
 
 Reply: the *WATCH* object now in force, with every attribute (*device* only
-when set; *rate* or *decimate*), followed by a *DEVICES* object.
+when set; *lin_acc* only when true; *rate* or *decimate*), followed by a
+*DEVICES* object.
 
 ```
 ?WATCH={"enable":true,"raw":true,"rate":50};
@@ -477,17 +484,17 @@ overlap.
 :  Yes
 :  string
 :  -
-:  "raw" (as measured) or "corrected" (gyro minus the estimated bias)
+:  "raw" (not bias-corrected) or "corrected" (gyro minus the estimated bias); both are in the body frame, after the device's *mount* (*imud.conf*(5))
 |  acc_x, acc_y, acc_z
 :  Yes\*
 :  number
 :  m/s^2
-:  specific force along the sensor's x, y, z axes
+:  specific force along the body's x (right), y (forward), z (up) axes: the sensor's own axes when the mount is the identity
 |  gyro_x, gyro_y, gyro_z
 :  Yes\*
 :  number
 :  deg/s
-:  angular rate about the sensor's x, y, z axes
+:  angular rate about the body's x, y, z axes
 |  mag_x, mag_y, mag_z
 :  No
 :  number
@@ -498,6 +505,11 @@ overlap.
 :  number
 :  degC
 :  sensor temperature, when the device reports one
+|  lin_acc_x, lin_acc_y, lin_acc_z
+:  No
+:  number
+:  m/s^2
+:  linear acceleration in East-North-Up: the specific force rotated by the attitude (*ATT*'s *quat*) minus 9.80665 on up, so about 0 at rest; kind corrected only, for clients that asked with *?WATCH={"lin_acc":true}*; as good as the attitude (1 deg of tilt error leaves 0.17 m/s^2)
 
 ```
 {"class":"IMU","device":"sim0","seq":1234,"t_ns":81234567890,
@@ -878,6 +890,16 @@ state.
 :  object
 :  -
 :  the backend's counters, integers (sim: samples, wakeups; replay: samples, lines_bad, loops)
+|  mount
+:  No
+:  array
+:  -
+:  the rotation sensor → body, three rows of three numbers, when it is not the identity (*imud.conf*(5))
+|  mag_mount
+:  No
+:  array
+:  -
+:  the magnetometer's, when it differs from *mount*
 |  event
 :  No
 :  string

@@ -70,7 +70,7 @@ TEST(DeviceManager, AnOpenInProgressBlocksNeitherListingsNorTheEstimator) {
     auto dev = std::make_unique<GatedDevice>(5);
     GatedDevice* gated = dev.get();
     auto added = std::async(std::launch::async, [&] {
-        return mgr.add(DeviceConfig{"gated:", "slow", {}}, {}, std::move(dev));
+        return mgr.add(DeviceConfig::of_uri("gated:", "slow"), {}, std::move(dev));
     });
     gated->wait_started();
 
@@ -107,12 +107,12 @@ TEST(DeviceManager, ANameReservedByAnOpenIsNotGivenTwice) {
     auto first = std::make_unique<GatedDevice>(0);
     GatedDevice* gated = first.get();
     auto added = std::async(std::launch::async, [&] {
-        return mgr.add(DeviceConfig{"gated:", "", {}}, {}, std::move(first));
+        return mgr.add(DeviceConfig::of_uri("gated:"), {}, std::move(first));
     });
     gated->wait_started();
     auto second = std::make_unique<GatedDevice>(0);
     second->open_gate();
-    const DeviceView v2 = mgr.add(DeviceConfig{"gated:", "", {}}, {}, std::move(second));
+    const DeviceView v2 = mgr.add(DeviceConfig::of_uri("gated:"), {}, std::move(second));
     gated->open_gate();
     const DeviceView v1 = added.get();
     EXPECT_NE(v1.name, v2.name);
@@ -123,7 +123,7 @@ TEST(DeviceManager, EmptyNameMatchesNoDevice) {
     DeviceManager mgr(queue, nullptr, {});
     auto dev = std::make_unique<GatedDevice>(0);
     dev->open_gate();
-    mgr.add(DeviceConfig{"gated:", "", {}}, {}, std::move(dev));  // its path is ""
+    mgr.add(DeviceConfig::of_uri("gated:"), {}, std::move(dev));  // its path is ""
     EXPECT_FALSE(mgr.find(""));
     EXPECT_FALSE(mgr.remove(""));
     EXPECT_EQ(mgr.list().size(), 1u);
@@ -139,7 +139,7 @@ TEST(DeviceManager, AClockStepMovesTheTimeOfLaterSamplesAndNeverTNs) {
     DeviceManager mgr(queue, nullptr, {}, fake);
     auto dev = std::make_unique<GatedDevice>(4);  // t_ns 1.00, 1.01, 1.02, 1.03 s
     dev->open_gate();
-    mgr.add(DeviceConfig{"gated:", "g", {}}, {}, std::move(dev));
+    mgr.add(DeviceConfig::of_uri("gated:", "g"), {}, std::move(dev));
     std::vector<Sample> batch;
     queue.pop_all(batch, 0ms);
     ASSERT_EQ(batch.size(), 4u);
