@@ -404,16 +404,17 @@ ipc::SampleReport DeviceManager::report_of(const Slot& s, const Sample& smp, con
     r.bias = to_array(out.bias);
     r.bias_sigma = out.bias_sigma;
     r.quat = {out.quat[0], out.quat[1], out.quat[2], out.quat[3]};
-    // Gravity removed in ENU: the specific force at rest is +g up.
-    const Eigen::Vector3d lin = est::quat_rotate(r.quat, est::vec(smp.acc));
-    r.lin_acc = {lin.x(), lin.y(), lin.z() - kStandardGravity};
-    r.has_lin_acc = in.has_acc;
     r.roll = out.roll;
     r.pitch = out.pitch;
     r.heading = out.heading;
     r.stationary = out.stationary;
     r.mag_disturbed = out.mag_disturbed;
-    s.heading_ref.label(r, declination_of(s));
+    s.heading_ref.label(r, declination_of(s));  // may turn quat to true north
+    // Gravity removed in ENU (ATT's, so true north when it is): at rest the specific force
+    // is +g up.
+    const Eigen::Vector3d lin = est::quat_rotate(r.quat, est::vec(smp.acc));
+    r.lin_acc = {lin.x(), lin.y(), lin.z() - kStandardGravity};
+    r.has_lin_acc = in.has_acc;
     r.method = est::method_name(s.params.method);
     return r;
 }

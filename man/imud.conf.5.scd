@@ -247,7 +247,7 @@ height_m = 40
 	height). imud connects at start and again every 5 s while gpsd is away;
 	until the first fix headings are magnetic, and the last declination
 	stays while gpsd is gone. The first fix, and every change of the
-	declination by 0.1° or more, is logged.
+	declination by 0.1 degree or more, is logged.
 
 The declination is computed when the position is set (for today's date; the
 model is valid 2025.0 to 2030.0: outside that, or above 850 km, imud warns and

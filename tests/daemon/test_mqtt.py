@@ -244,7 +244,7 @@ class MqttTest(DaemonTest):
         for o in objs:
             self.assertEqual(o["class"], "ATT")
             self.assertEqual(o["device"], "sim0")
-            self.assertIn("heading", o)
+            self.assertIn("heading_ref", o)
             self.assertEqual(o["seq"] % 100, 0, "1000 Hz decimated to the default 10 Hz")
         seqs = [o["seq"] for o in objs]
         self.assertEqual(seqs, sorted(seqs))
@@ -329,7 +329,7 @@ class MqttTest(DaemonTest):
         self.assertEqual(objects["bias"]["unit_of_measurement"], "°/s")
         # The state topics are the ones imud publishes on, with the fields the templates read.
         att = json.loads(s.wait(objects["heading"]["state_topic"])[-1][2])
-        self.assertIn("heading", att)
+        self.assertIn("heading_ref", att)  # heading itself once referenced
         bias = json.loads(s.wait(objects["bias"]["state_topic"])[-1][2])
         self.assertIn("gyro_z", bias)
         state = json.loads(s.wait(objects["state"]["state_topic"])[-1][2])

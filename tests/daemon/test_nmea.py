@@ -89,7 +89,7 @@ class NmeaTest(DaemonTest):
             msg = self.check_sentence(raw)
             seen.setdefault(kind(raw), []).append(msg)
         self.assertEqual(set(seen), {"HDG", "HDM", "ROT", "XDR"})  # no HDT: no declination
-        att = c.until("ATT")
+        att = c.until("ATT", pred=lambda o: o["heading_ref"] == "magnetic")
         hdm = float(seen["HDM"][-1].heading)
         diff = (hdm - att["heading"] + 180) % 360 - 180
         self.assertLess(abs(diff), 2.0, "HDM %s vs ATT %s" % (hdm, att["heading"]))

@@ -40,7 +40,8 @@ class ProtocolTest(DaemonTest):
         poll = c.request("?POLL;", "POLL")
         self.assertEqual(poll["active"], 1)
         self.assertEqual(len(poll["att"]), 1)
-        self.assertIn("heading", poll["att"][0])
+        self.assertIn("heading_ref", poll["att"][0])
+        self.assertEqual("heading" in poll["att"][0], poll["att"][0]["heading_ref"] != "none")
 
     def test_set_of_several_controls_is_all_or_none(self):
         d = self.daemon(devices=[SIM])

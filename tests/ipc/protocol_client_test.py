@@ -105,8 +105,12 @@ def run(path):
     if abs(raw["gyro_x"] - 0.01 * 180 / 3.141592653589793) > 1e-4:
         fail("gyro not in deg/s: %r" % raw["gyro_x"])
     for o in seen["ATT"]:
-        if not 0 <= o["heading"] < 360 or o["yaw"] != o["heading"]:
+        if o["heading_ref"] not in ("none", "gyro", "magnetic", "true"):
+            fail("bad heading_ref %r" % o)
+        if "heading" in o and (not 0 <= o["heading"] < 360 or o["yaw"] != o["heading"]):
             fail("bad heading %r" % o)
+        if o["heading_ref"] != "none" and "heading" not in o:
+            fail("a %s heading missing in %r" % (o["heading_ref"], o))
         q = o["quat"]
         if abs(q["w"] ** 2 + q["x"] ** 2 + q["y"] ** 2 + q["z"] ** 2 - 1) > 1e-5:
             fail("quaternion not unit %r" % q)

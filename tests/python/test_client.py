@@ -212,9 +212,11 @@ class DaemonClientTest(DaemonTest):
             self.assertEqual(o["device"], "sim0")
             self.assertIsInstance(o["seq"], int)
             self.assertIsInstance(o["t_ns"], int)
-            self.assertGreaterEqual(o["heading"], 0.0)
-            self.assertLess(o["heading"], 360.0)
-            self.assertEqual(o["yaw"], o["heading"])
+            self.assertIn(o["heading_ref"], ("none", "gyro", "magnetic", "true"))
+            if o["heading_ref"] != "none":  # no heading until the magnetometer references it
+                self.assertGreaterEqual(o["heading"], 0.0)
+                self.assertLess(o["heading"], 360.0)
+                self.assertEqual(o["yaw"], o["heading"])
             self.assertLessEqual(abs(o["pitch"]), 90.0)
             self.assertLessEqual(abs(o["roll"]), 180.0)
             q = o["quat"]
