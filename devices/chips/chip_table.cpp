@@ -4,6 +4,7 @@
 #include "devices/chips/invensense/ak09916.hpp"
 #include "devices/chips/invensense/ak8963.hpp"
 #include "devices/chips/invensense/icm20948.hpp"
+#include "devices/chips/invensense/icm42688.hpp"
 #include "devices/chips/invensense/inv_mpu_chips.hpp"
 #include "devices/chips/mag/hmc5883l.hpp"
 #include "devices/chips/mag/qmc5883l.hpp"
@@ -44,6 +45,20 @@ const std::vector<ChipEntry>& chip_table() {
          0x68,
          inv::kIcm20948OptionKeys,
          inv::make_icm20948},
+        {"icm42688",
+         "TDK InvenSense ICM-42688-P accel/gyro (mag= a mag_table() row on the bus)",
+         {},
+         {0x80, 0},
+         kIcm426xxDefaultAddress,
+         kIcm426xxOptionKeys,
+         &make_icm42688},
+        {"icm42605",
+         "TDK InvenSense ICM-42605 accel/gyro (the ICM-42688-P map)",
+         {},
+         {0x80, 0},
+         kIcm426xxDefaultAddress,
+         kIcm426xxOptionKeys,
+         &make_icm42605},
         {"lsm9ds1", "ST LSM9DS1 accelerometer/gyroscope + magnetometer (2 addresses or 2 CS)",
          kLsm9ds1AgI2cQuirks, kLsm9ds1AgSpiQuirks, kLsm9ds1DefaultAddress, kLsm9ds1OptionKeys,
          &make_lsm9ds1},
