@@ -8,6 +8,7 @@
 #include "devices/chips/invensense/inv_mpu_chips.hpp"
 #include "devices/chips/mag/hmc5883l.hpp"
 #include "devices/chips/mag/qmc5883l.hpp"
+#include "devices/chips/st/lsm6dsx.hpp"
 #include "devices/chips/st/lsm9ds1.hpp"
 #include "devices/text.hpp"
 
@@ -62,6 +63,14 @@ const std::vector<ChipEntry>& chip_table() {
         {"lsm9ds1", "ST LSM9DS1 accelerometer/gyroscope + magnetometer (2 addresses or 2 CS)",
          kLsm9ds1AgI2cQuirks, kLsm9ds1AgSpiQuirks, kLsm9ds1DefaultAddress, kLsm9ds1OptionKeys,
          &make_lsm9ds1},
+        {"lsm6dso", "ST LSM6DSO accelerometer/gyroscope (mag= a mag_table() row on the bus)",
+         kLsm6dsxI2cQuirks, kLsm6dsxSpiQuirks, kLsm6dsxDefaultAddress, kLsm6dsxOptionKeys,
+         &make_lsm6dso},
+        {"lsm6dsox", "ST LSM6DSOX accelerometer/gyroscope (mag= a mag_table() row on the bus)",
+         kLsm6dsxI2cQuirks, kLsm6dsxSpiQuirks, kLsm6dsxDefaultAddress, kLsm6dsxOptionKeys,
+         &make_lsm6dsox},
+        {"ism330dhcx", "ST ISM330DHCX accelerometer/gyroscope, up to ±4000 dps", kLsm6dsxI2cQuirks,
+         kLsm6dsxSpiQuirks, kLsm6dsxDefaultAddress, kLsm6dsxOptionKeys, &make_ism330dhcx},
     };
     // clang-format on
     return table;
