@@ -7,6 +7,9 @@
 #include "devices/chips/invensense/icm42688.hpp"
 #include "devices/chips/invensense/inv_mpu_chips.hpp"
 #include "devices/chips/mag/hmc5883l.hpp"
+#include "devices/chips/mag/lis2mdl.hpp"
+#include "devices/chips/mag/lis3mdl.hpp"
+#include "devices/chips/mag/mmc5983ma.hpp"
 #include "devices/chips/mag/qmc5883l.hpp"
 #include "devices/chips/st/lsm6dsx.hpp"
 #include "devices/chips/st/lsm9ds1.hpp"
@@ -84,6 +87,10 @@ const std::vector<MagEntry>& mag_table() {
         {"ak09916", 0x0c, {}, inv::make_ak09916},
         {"qmc5883l", qmc5883l::kI2cAddress, {}, &make_qmc5883l},
         {"hmc5883l", hmc5883l::kI2cAddress, {}, &make_hmc5883l},
+        {"lis3mdl", lis3mdl::kAddrHigh, {0x00, lis3mdl::kAutoInc}, &make_lis3mdl},
+        {"lis3mdl_1c", lis3mdl::kAddrLow, {0x00, lis3mdl::kAutoInc}, &make_lis3mdl},
+        {"lis2mdl", lis2mdl::kAddr, {}, &make_lis2mdl},
+        {"mmc5983ma", mmc5983ma::kAddr, {}, &make_mmc5983ma},
     };
     // clang-format on
     return table;
