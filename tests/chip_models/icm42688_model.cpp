@@ -49,6 +49,7 @@ void Icm42688Model::reset() {
     b0[ic::kFsyncConfig] = 0x10;
     b0[ic::kIntConfig1] = ic::kIntConfig1AsyncReset;
     b0[ic::kIntSource0] = 0x10;
+    b0[ic::kWhoAmI] = who_am_i;  // so that peek() shows it too (a player copies it to i2c-stub)
     for (std::uint8_t r = ic::kTempData1; r <= ic::kGyroDataZ0; r += 2) {
         b0[r] = 0x80;  // -32768: no data yet (big-endian at reset)
         b0[r + 1] = 0x00;

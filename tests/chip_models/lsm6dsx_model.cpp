@@ -38,6 +38,7 @@ void Lsm6dsxModel::reset() {
     user_[sx::kPinCtrl] = 0x3f;
     user_[sx::kCtrl3C] = sx::kCtrl3Reset;
     user_[sx::kCtrl9Xl] = sx::kCtrl9Reset;
+    user_[sx::kWhoAmI] = who_am_i;  // so that peek() shows it too (a player copies it to i2c-stub)
     fifo_.clear();
     out_valid_ = false;
     ovr_ = ovr_latched_ = false;

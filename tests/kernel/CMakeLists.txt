@@ -5,12 +5,16 @@
 find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
 add_library(kt_players STATIC players/truth.cpp players/stub_mirror.cpp players/gpio_sim_line.cpp
-                              players/played_mpu9250.cpp)
+                              players/played_mpu9250.cpp players/played_icm42688.cpp
+                              players/played_lsm6dsox.cpp)
 target_include_directories(kt_players PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(kt_players PUBLIC imud_chip_models imud_devices)
 
 add_executable(kt-mpu9250-i2c players/mpu9250_i2c_player.cpp)
 target_link_libraries(kt-mpu9250-i2c PRIVATE kt_players CLI11::CLI11)
+
+add_executable(kt-imu-i2c players/imu_i2c_player.cpp)
+target_link_libraries(kt-imu-i2c PRIVATE kt_players CLI11::CLI11)
 
 add_executable(kt-check players/check_samples.cpp)
 target_link_libraries(kt-check PRIVATE kt_players CLI11::CLI11)

@@ -41,5 +41,9 @@ public:
 
 /// The MPU-9250 + AK8963 player.
 std::unique_ptr<PlayedImu> make_played_mpu9250();
+/// The ICM-42688-P player (no magnetometer).
+std::unique_ptr<PlayedImu> make_played_icm42688();
+/// The LSM6DSOX player (no magnetometer).
+std::unique_ptr<PlayedImu> make_played_lsm6dsox();
 
 }  // namespace imud::kernel_tier
