@@ -116,9 +116,9 @@ Played trajectory_at(int k) {
     return p;
 }
 
-template <class Model, class Advance, class Consumed>
-void play(Model& model, PassiveFile& stub, Mirror& mirror, chips::ChipDriver& drv, Advance advance,
-          Consumed consumed, double glsb, double alsb, double tlsb) {
+template <class Advance, class Consumed>
+void play(Mirror& mirror, chips::ChipDriver& drv, Advance advance, Consumed consumed, double glsb,
+          double alsb, double tlsb) {
     for (int k = 0; k < 40; ++k) {
         const Played p = trajectory_at(k);
         mirror.pull();
@@ -134,17 +134,15 @@ void play(Model& model, PassiveFile& stub, Mirror& mirror, chips::ChipDriver& dr
         }
         EXPECT_NEAR(out[0].temp_c, p.temp, 0.51 * tlsb) << k;
     }
-    (void)model;
-    (void)stub;
 }
 
 TEST(PassiveStub, Icm42688AsInTheKernelCase) {
     models::Icm42688Model model;
     PassiveFile stub;
+    // The player's first copy: the power-on registers; the mirror starts from there.
+    for (int r = 0; r < 0x80; ++r) stub.r[r] = model.peek(0, static_cast<std::uint8_t>(r));
     Mirror mirror(
         stub, model, [&](std::uint8_t r) { return model.peek(0, r); }, 0x11);
-    mirror.push();  // the player's first copy: the power-on registers
-    for (int r = 0; r < 0x80; ++r) stub.r[r] = model.peek(0, static_cast<std::uint8_t>(r));
     chips::ChipArgs a;
     a.bus = std::make_unique<StubBus>(stub, mirror, 3);
     a.options = {{"fifo", "0"}, {"odr", "100"}};
@@ -157,8 +155,7 @@ TEST(PassiveStub, Icm42688AsInTheKernelCase) {
     ASSERT_DOUBLE_EQ(model.odr_hz(), 100);
     EXPECT_EQ(model.peek(0, 0x4e), 0x0f);
     play(
-        model, stub, mirror, *drv,
-        [&](const Played& p) { model.advance(0.01, p.gyr, p.acc, p.temp); },
+        mirror, *drv, [&](const Played& p) { model.advance(0.01, p.gyr, p.acc, p.temp); },
         [&] { model.read(0x2d); }, model.gyro_lsb(), model.accel_lsb(), 1 / 132.48);
 }
 
@@ -178,8 +175,7 @@ TEST(PassiveStub, Lsm6dsoxAsInTheKernelCase) {
     EXPECT_EQ(model.peek(0x12), 0x44);
     EXPECT_EQ(model.peek(0x11) >> 4, 4);
     play(
-        model, stub, mirror, *drv,
-        [&](const Played& p) { model.advance(1 / 104.0, p.gyr, p.acc, p.temp); },
+        mirror, *drv, [&](const Played& p) { model.advance(1 / 104.0, p.gyr, p.acc, p.temp); },
         [&] {
             for (std::uint8_t r = 0x20; r < 0x2e; ++r) model.read(r);
         },
