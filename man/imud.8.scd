@@ -363,7 +363,9 @@ counters) is in _docs/devices.md_ of the source.
 *i2c:*_/dev/i2c-N_*?chip=*_C_[*&addr=*_A_][*&drdy=*_gpiochipN:LINE_[*&edge=*_E_]][*&*_key_*=*_value_...]
 	A chip on the host's I2C bus through i2c-dev. _C_ is a row of the chip
 	table: *mpu6050*, *mpu6500*, *mpu9250* (with its AK8963), *icm20948* (with
-	its AK09916), *lsm9ds1* (accel/gyro and magnetometer at two addresses).
+	its AK09916), *lsm9ds1* (accel/gyro and magnetometer at two addresses),
+	*icm42688*, *icm42605* (0x68/0x69), *lsm6dso*, *lsm6dsox*, *ism330dhcx*
+	(0x6a/0x6b).
 	Transfers are combined I2C_RDWR messages where the adapter can, SMBus
 	I2C-block reads of at most 32 bytes where it only does SMBus (i2c-stub is
 	one). *addr* is the 7-bit address (the chip's default). *drdy* names a GPIO
@@ -373,10 +375,13 @@ counters) is in _docs/devices.md_ of the source.
 	the chip is polled at *rate* (its output data rate). Chip keys: *fifo*
 	(1: read the FIFO in bursts; 0: the data registers once per edge), *mag*
 	(MPU-6050 on a GY-87 board: *qmc5883l*, *hmc5883l* or *none*, reached
-	through the I2C bypass), *ag_addr*, *mag_addr* (LSM9DS1). The chip is
+	through the I2C bypass; ICM-42688-P and the LSM6DSO family: a
+	magnetometer on the same bus, *lis3mdl* (0x1e), *lis3mdl_1c*, *lis2mdl*,
+	*mmc5983ma*, or any of the above), *ag_addr*, *mag_addr* (LSM9DS1). The chip is
 	identified by WHO_AM_I (a wrong chip is an error naming what was found),
 	reset and configured; controls *odr*, *accel_range*, *gyro_range*, *dlpf*
-	(and *mag_range*, *mag_odr* on the LSM9DS1) change it live. *reconnect*
+	(not on the LSM6DSO family; *mag_range*, *mag_odr* on the LSM9DS1) change
+	it live. *reconnect*
 	(1 s): a bus error marks the device *vanished*; it is reopened and probed
 	again. Counters: *samples*, *reads*, *bus_errors*, *missed_interrupts*,
 	*fifo_overflows*, *reconnects*, *drdy_clock_mismatch* and the chip's own.
