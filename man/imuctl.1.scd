@@ -57,7 +57,7 @@ command fails and says so.
 
 ## imuctl devices
 
-*imuctl devices* [*--scan* [*--usb-ids* _LIST_] [*--config* _FILE_]] [*--known*]
+*imuctl devices* [*--scan* [*--usb-ids* _LIST_] [*--config* _FILE_] [*--i2c* _BUS_]] [*--known*]
 
 List the daemon's devices: path, driver, state, nominal rate, whether there is
 a magnetometer, bias method, samples estimated, samples dropped in the common
@@ -73,6 +73,19 @@ With *--json*: the *DEVICES* object.
 	tty), why it is listed, and a URI for *imuctl add* or *imud.conf*(5). A
 	hub the kernel's hid-sensor-hub already serves as IIO devices is listed
 	once, with an *iio:* URI. With *--json*: a *SCAN* object.
+
+*--i2c* _BUS_
+	With *--scan*: instead of USB, read the identity registers of the chips
+	imud drives at their usual addresses on _BUS_ (/dev/i2c-N): WHO_AM_I of
+	the MPU-6050/6500/9250 and ICM-42688-P/ICM-42605 at 0x68/0x69, the
+	ICM-20948 (register 0) there too, LSM9DS1, LSM6DSO/LSM6DSOX and
+	ISM330DHCX at 0x6a/0x6b, and the magnetometers AK8963 (0x0c), QMC5883L
+	(0x0d), HMC5883L, LIS3MDL, LIS2MDL (0x1e), LIS3MDL (0x1c), MMC5983MA
+	(0x30). Only reads: nothing is written, so a chip left in another register
+	bank or page by its last user is not seen. Each line gives the address,
+	the chip table row, and a URI (or the *mag=* key for a magnetometer). With
+	*--json*: a *SCAN* object with an *i2c* array. A bus that does not open is
+	an error (exit 3).
 
 *--usb-ids* _LIST_
 	With *--scan*: more VID:PIDs (hex, comma or space separated, e.g.

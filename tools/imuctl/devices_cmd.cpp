@@ -1,12 +1,21 @@
-// imuctl devices: what the daemon has open; with --scan, the USB IMUs attached (no daemon);
-// with --known, the VID:PIDs imud recognises by itself.
+// imuctl devices: what the daemon has open; with --scan, the USB IMUs attached (no daemon), or
+// with --scan --i2c the chips answering on an I2C bus; with --known, the VID:PIDs imud
+// recognises by itself.
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <fstream>
 #include <iostream>
 #include <memory>
 
 #include <toml++/toml.h>
 
+#include "devices/bus/i2c_bus.hpp"
+#include "devices/chips/chip_scan.hpp"
+#include "devices/format_number.hpp"
 #include "devices/usb/usb_scan.hpp"
 #include "tools/imuctl/online.hpp"
 
@@ -17,6 +26,7 @@ namespace {
 struct ScanOptions {
     bool scan = false, known = false;
     std::vector<std::string> ids;                // --usb-ids
+    std::string i2c;                             // --i2c: scan this bus instead of USB
     std::string config = "/etc/imud/imud.conf";  // its [usb] ids count as configured
     bool config_given = false;
 };
@@ -72,7 +82,38 @@ void known(const GlobalOptions& g) {
 }
 
 // Known VID:PIDs and HID Sensors hubs, each with its serial number, nodes and a URI to add.
+// The chips whose identity registers answer at their usual addresses (reads only).
+void scan_i2c_bus(const GlobalOptions& g, const std::string& path) {
+    // The bus itself must open; only its addresses may be absent.
+    const int fd = ::open(path.c_str(), O_RDWR | O_CLOEXEC);
+    if (fd < 0) throw Failure(kInputError, path + ": " + std::strerror(errno));
+    ::close(fd);
+    const auto hits = imud::chips::scan_i2c(
+        [&](std::uint8_t a) { return std::make_unique<imud::bus::I2cBus>(path, a); });
+    auto uri = [&](const imud::chips::ScanHit& h) {
+        if (h.mag) return "mag=" + h.row;
+        return "i2c:" + path + "?chip=" + h.row + "&addr=" + imud::format_hex_byte(h.address);
+    };
+    if (g.json) {
+        auto out = nlohmann::json::array();
+        for (const auto& h : hits)
+            out.push_back(
+                {{"address", h.address}, {"chip", h.row}, {"mag", h.mag}, {"uri", uri(h)}});
+        std::cout << nlohmann::json{{"class", "SCAN"}, {"bus", path}, {"i2c", out}}.dump() << "\n";
+        return;
+    }
+    std::vector<std::vector<std::string>> rows{{"ADDR", "CHIP", "KIND", "URI"}};
+    for (const auto& h : hits)
+        rows.push_back(
+            {imud::format_hex_byte(h.address), h.row, h.mag ? "magnetometer" : "imu", uri(h)});
+    print_table(rows);
+}
+
 void scan(const GlobalOptions& g, const ScanOptions& o) {
+    if (!o.i2c.empty()) {
+        scan_i2c_bus(g, o.i2c);
+        return;
+    }
     std::vector<imud::usb::UsbId> configured = config_ids(o);
     for (const auto& text : o.ids) {
         try {
@@ -137,6 +178,9 @@ void register_devices(CLI::App& app, GlobalOptions& g) {
                     "with --scan: imud.conf whose [usb] ids are listed too (\"\": none)")
         ->default_str(o->config)
         ->each([o](const std::string&) { o->config_given = true; });
+    cmd->add_option("--i2c", o->i2c,
+                    "with --scan: read the identity registers on this I2C bus (/dev/i2c-N) "
+                    "instead of scanning USB");
     cmd->add_flag("--known", o->known, "list the USB VID:PIDs imud recognises by itself");
     cmd->callback([&g, o] {
         if (o->known) {

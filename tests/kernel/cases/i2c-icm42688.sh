@@ -18,6 +18,8 @@ kt_bg player.log kt-imu-i2c --chip icm42688 --bus "/dev/i2c-$bus" \
     --pull "$KT_GPIO_LINES/sim_gpio0/pull" --truth truth.csv --period-ms 50 --ready player.ready
 kt_wait 10 -e player.ready || { cat player.log; kt_fail "player did not start: $(tail -n1 player.log)"; }
 grep -q 'SMBus-only' player.log || kt_fail "the adapter is not SMBus-only: $(head -n1 player.log)"
+imuctl devices --scan --i2c "/dev/i2c-$bus" > scan.txt || kt_fail "imuctl devices --scan --i2c failed: $(tail -n1 scan.txt)"
+grep -q "^0x68 *icm42688 " scan.txt || kt_fail "the scan did not find icm42688 at 0x68: $(cat scan.txt)"
 
 kt_start_imud "i2c:/dev/i2c-$bus?chip=icm42688&addr=0x68&fifo=0&odr=100&drdy=$KT_GPIO_CHIP:0"
 kt_wait_running 20

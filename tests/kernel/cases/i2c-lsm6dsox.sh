@@ -18,6 +18,8 @@ kt_bg player.log kt-imu-i2c --chip lsm6dsox --bus "/dev/i2c-$bus" \
     --pull "$KT_GPIO_LINES/sim_gpio0/pull" --truth truth.csv --period-ms 50 --ready player.ready
 kt_wait 10 -e player.ready || { cat player.log; kt_fail "player did not start: $(tail -n1 player.log)"; }
 grep -q 'SMBus-only' player.log || kt_fail "the adapter is not SMBus-only: $(head -n1 player.log)"
+imuctl devices --scan --i2c "/dev/i2c-$bus" > scan.txt || kt_fail "imuctl devices --scan --i2c failed: $(tail -n1 scan.txt)"
+grep -q "^0x6a *lsm6dsox " scan.txt || kt_fail "the scan did not find lsm6dsox at 0x6a: $(cat scan.txt)"
 
 kt_start_imud "i2c:/dev/i2c-$bus?chip=lsm6dsox&addr=0x6a&fifo=0&odr=104&drdy=$KT_GPIO_CHIP:0"
 kt_wait_running 20
