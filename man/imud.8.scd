@@ -380,8 +380,8 @@ counters) is in _docs/devices.md_ of the source.
 	*mmc5983ma*, or any of the above), *ag_addr*, *mag_addr* (LSM9DS1). The chip is
 	identified by WHO_AM_I (a wrong chip is an error naming what was found),
 	reset and configured; controls *odr*, *accel_range*, *gyro_range*, *dlpf*
-	(not on the LSM6DSO family; *mag_range*, *mag_odr* on the LSM9DS1) change
-	it live. *reconnect*
+	(not on the LSM6DSO family; *mag_range*, *mag_odr* on the LSM9DS1; *aaf*,
+	the anti-alias filter, on the ICM-42688-P) change it live. *reconnect*
 	(1 s): a bus error marks the device *vanished*; it is reopened and probed
 	again. Counters: *samples*, *reads*, *bus_errors*, *missed_interrupts*,
 	*fifo_overflows*, *reconnects*, *drdy_clock_mismatch* and the chip's own.

@@ -67,10 +67,14 @@ TEST(Icm42688, ProbeWritesByteForByte) {
         {0x4f, 0x28},  // GYRO_CONFIG0: ±1000 dps, 100 Hz
         {0x50, 0x48},  // ACCEL_CONFIG0: ±4 g, 100 Hz
         {0x52, 0x11},  // UI filters
-        {0x5f, 0x07},  // FIFO_CONFIG1: temp, gyro, accel
-        {0x16, 0x40},  // stream
-        {0x4b, 0x02},  // FIFO_FLUSH
-        {0x4e, 0x0f},  // gyro + accel low noise
+        {0x76, 0x01},  // bank 1: gyro anti-alias filter 585 Hz (13, 170, 8)
+        {0x0b, 0xa0}, {0x0c, 0x0d}, {0x0d, 0xaa}, {0x0e, 0x80},
+        {0x76, 0x02},  // bank 2: the accelerometer's, also 585 Hz
+        {0x03, 0x1a}, {0x04, 0xaa}, {0x05, 0x80}, {0x76, 0x00},  // back to bank 0
+        {0x5f, 0x07},                                            // FIFO_CONFIG1: temp, gyro, accel
+        {0x16, 0x40},                                            // stream
+        {0x4b, 0x02},                                            // FIFO_FLUSH
+        {0x4e, 0x0f},                                            // gyro + accel low noise
     };
     EXPECT_EQ(w, want);
     EXPECT_GE(rig.clock.slept, std::chrono::microseconds(1200));  // 1 ms reset + 200 µs mode
@@ -79,10 +83,10 @@ TEST(Icm42688, ProbeWritesByteForByte) {
 
 TEST(Icm42688, ResetClearsWhatWasThere) {
     IcmRig rig;
-    rig.chip.write(0x76, 2);     // an earlier user left bank 2 selected
-    rig.chip.write(0x03, 0x31);  // ACCEL_AAF_DIS in bank 2
+    rig.chip.write(0x76, 4);     // an earlier user left bank 4 selected
+    rig.chip.write(0x77, 0x55);  // with a user offset
     rig.drv->probe();
-    EXPECT_EQ(rig.chip.peek(2, 0x03), 0x30);
+    EXPECT_EQ(rig.chip.peek(4, 0x77), 0x00);
     EXPECT_EQ(rig.chip.read(0x76), 0);
     EXPECT_EQ(rig.chip.peek(0, 0x5f), 0x07);
 }
@@ -257,9 +261,44 @@ TEST(Icm42688, DataRegistersWithoutFifo) {
 TEST(Icm42688, BankIsWrittenOnlyWhenItChanges) {
     IcmRig rig;
     rig.drv->probe();
+    rig.bus->transfers.clear();
     rig.run(3, {}, {0, 0, 9.8});
-    rig.drv->set_control("accel_range", std::string("2"));
-    EXPECT_EQ(writes_to(rig.bus->transfers, 0x76).size(), 1u);  // once, at the probe
+    rig.run(3, {}, {0, 0, 9.8});
+    EXPECT_TRUE(writes_to(rig.bus->transfers, 0x76).empty());  // reads stay in bank 0
+    rig.drv->set_control("aaf", std::string("258"));
+    // Bank 1, bank 2, and back to 0 for the FIFO flush that follows a control change.
+    EXPECT_EQ(writes_to(rig.bus->transfers, 0x76),
+              (std::vector<std::vector<std::uint8_t>>{{0x01}, {0x02}, {0x00}}));
+    EXPECT_EQ(rig.run(2, {}, {0, 0, 9.8}).size(), 2u);
+    EXPECT_EQ(writes_to(rig.bus->transfers, 0x76).size(), 3u);
+}
+
+TEST(Icm42688, AntiAliasFilterInBanks1And2) {
+    IcmRig rig(Opts{{"aaf", "42"}});
+    rig.drv->probe();
+    EXPECT_EQ(rig.chip.peek(1, 0x0b), 0xa0);
+    EXPECT_EQ(rig.chip.peek(1, 0x0c), 1);     // GYRO_AAF_DELT
+    EXPECT_EQ(rig.chip.peek(1, 0x0d), 1);     // GYRO_AAF_DELTSQR[7:0]
+    EXPECT_EQ(rig.chip.peek(1, 0x0e), 0xf0);  // BITSHIFT 15, DELTSQR[11:8] 0
+    EXPECT_EQ(rig.chip.peek(2, 0x03), 1 << 1);
+    EXPECT_EQ(rig.chip.peek(2, 0x04), 1);
+    EXPECT_EQ(rig.chip.peek(2, 0x05), 0xf0);
+    rig.drv->set_control("aaf", std::string("1163"));  // the accelerometer's reset setting
+    EXPECT_EQ(rig.chip.peek(2, 0x03), 0x30);
+    EXPECT_EQ(rig.chip.peek(2, 0x04), 0x40);
+    EXPECT_EQ(rig.chip.peek(2, 0x05), 0x62);
+    rig.drv->set_control("aaf", std::string("off"));
+    EXPECT_EQ(rig.chip.peek(1, 0x0b), 0xa2);   // GYRO_AAF_DIS
+    EXPECT_EQ(rig.chip.peek(2, 0x03) & 1, 1);  // ACCEL_AAF_DIS
+    EXPECT_EQ(std::get<std::string>(rig.drv->get_control("aaf")), "off");
+    EXPECT_EQ(rig.chip.read(0x76), 0);  // the next bank-0 access switched back
+    EXPECT_THROW(rig.drv->set_control("aaf", std::string("500")), DeviceError);
+    // The ICM-42605 row has no such control (and writes no bank 1/2 register).
+    IcmRig r605({}, false, 4096, chips::kIcm42605WhoAmI);
+    r605.chip.who_am_i = 0x42;
+    r605.drv->probe();
+    EXPECT_THROW(r605.drv->get_control("aaf"), DeviceError);
+    EXPECT_EQ(writes_to(r605.bus->transfers, 0x76).size(), 1u);
 }
 
 // --- the model ---

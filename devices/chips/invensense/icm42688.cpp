@@ -12,8 +12,8 @@
 
 namespace imud::chips {
 
-const char* const kIcm426xxOptionKeys[] = {"fifo",       "mag",  "odr",  "accel_range",
-                                           "gyro_range", "dlpf", nullptr};
+const char* const kIcm426xxOptionKeys[] = {"fifo",       "mag",  "odr", "accel_range",
+                                           "gyro_range", "dlpf", "aaf", nullptr};
 
 namespace {
 
@@ -26,9 +26,18 @@ constexpr std::chrono::microseconds kIcmModeWait{200};    // PWR_MGMT0: no write
 struct IcmVariant {
     std::uint8_t who_am_i;
     const char* name;
+    bool has_aaf;  // the anti-alias filter registers of banks 1 and 2 (DS-000347 5.2)
 };
-constexpr IcmVariant kIcmVariants[] = {{kIcm42688WhoAmI, "icm42688"},
-                                       {kIcm42605WhoAmI, "icm42605"}};
+constexpr IcmVariant kIcmVariants[] = {{kIcm42688WhoAmI, "icm42688", true},
+                                       {kIcm42605WhoAmI, "icm42605", false}};
+
+/// The `aaf` menu: the bandwidths of icm42688_regs.hpp, then "off".
+std::vector<std::string> icm_aaf_menu() {
+    std::vector<std::string> m;
+    for (const auto& r : icm426xx::kAafRows) m.emplace_back(r.name);
+    m.emplace_back("off");
+    return m;
+}
 
 template <std::size_t N>
 std::size_t icm_index(const std::array<const char*, N>& names, const std::string& v) {
@@ -71,6 +80,7 @@ public:
         wr(0, ic::kIntConfig1, 0x00);  // INT_ASYNC_RESET must be 0 for the INT pins (reg 0x64)
         wr(0, ic::kIntSource0, ic::kIntSrc0DrdyInt1 | ic::kIntSrc0FifoFullInt1);
         write_config();
+        write_aaf();
         wr(0, ic::kFifoConfig1, ic::kFifo1TempEn | ic::kFifo1GyroEn | ic::kFifo1AccelEn);
         wr(0, ic::kFifoConfig, fifo_ ? ic::kFifoModeStream : ic::kFifoModeBypass);
         flush_fifo();
@@ -103,7 +113,7 @@ public:
                                .def = std::string(names[def]),
                                .doc = doc};
         };
-        return {
+        std::vector<ControlInfo> c = {
             menu("odr", ic::kOdrNames, kDefOdr, "Hz", "gyroscope and accelerometer output rate"),
             menu("accel_range", ic::kAccelRangeNames, kDefAccel, "g",
                  "accelerometer full scale (±)"),
@@ -111,6 +121,10 @@ public:
             menu("dlpf", ic::kFilterNames, kDefFilter, "",
                  "UI filter bandwidth divisor N: ODR/2, else max(400 Hz, ODR)/N"),
         };
+        if (variant().has_aaf)
+            c.push_back(menu("aaf", icm_aaf_menu(), kDefAaf, "Hz",
+                             "anti-alias filter bandwidth, gyroscope and accelerometer"));
+        return c;
     }
 
     ControlValue get_control(const std::string& name) const override {
@@ -118,6 +132,7 @@ public:
         if (c.name == "odr") return std::string(ic::kOdrNames[odr_]);
         if (c.name == "accel_range") return std::string(ic::kAccelRangeNames[accel_]);
         if (c.name == "gyro_range") return std::string(ic::kGyroRangeNames[gyro_]);
+        if (c.name == "aaf") return icm_aaf_menu()[aaf_];
         return std::string(ic::kFilterNames[filter_]);
     }
 
@@ -128,8 +143,13 @@ public:
         if (c.name == "accel_range") accel_ = icm_index(ic::kAccelRangeNames, v);
         if (c.name == "gyro_range") gyro_ = icm_index(ic::kGyroRangeNames, v);
         if (c.name == "dlpf") filter_ = icm_index(ic::kFilterNames, v);
+        if (c.name == "aaf") {
+            const auto m = icm_aaf_menu();
+            aaf_ = static_cast<std::size_t>(std::find(m.begin(), m.end(), v) - m.begin());
+        }
         if (!probed_) return;
         write_config();
+        write_aaf();
         // Packets in the FIFO were scaled for the old setting: drop them.
         if (fifo_) flush_fifo();
         mag_.set_host_odr(odr_hz());
@@ -152,6 +172,13 @@ private:
     static constexpr std::size_t kDefAccel = 1;   // ±4 g
     static constexpr std::size_t kDefGyro = 6;    // ±1000 dps
     static constexpr std::size_t kDefFilter = 1;  // max(400 Hz, ODR)/4: the reset value
+    static constexpr std::size_t kDefAaf = 12;    // 585 Hz: the gyro's reset value
+
+    const IcmVariant& variant() const {
+        for (const auto& v : kIcmVariants)
+            if (v.who_am_i == found_) return v;
+        return kIcmVariants[0];
+    }
 
     static std::string variant_name(std::uint8_t who) {
         for (const auto& v : kIcmVariants)
@@ -171,7 +198,8 @@ private:
                 fifo_ = false;
             else
                 throw DeviceError(model() + " option 'fifo': expected 0 or 1, got '" + value + "'");
-        } else if (key == "odr" || key == "accel_range" || key == "gyro_range" || key == "dlpf") {
+        } else if (key == "odr" || key == "accel_range" || key == "gyro_range" || key == "dlpf" ||
+                   key == "aaf") {
             set_control(key, value);
         } else if (key != "mag") {  // mag: checked by CompanionMag
             throw DeviceError(model() + " option '" + key + "': unknown key");
@@ -218,6 +246,25 @@ private:
         wr(0, ic::kAccelConfig0, static_cast<std::uint8_t>((ic::kAccelFsCode[accel_] << 5) | odr));
         const auto bw = static_cast<std::uint8_t>(filter_);
         wr(0, ic::kGyroAccelConfig0, static_cast<std::uint8_t>((bw << 4) | bw));
+    }
+
+    /// The anti-alias filters (banks 1 and 2), the same bandwidth for gyro and accel; the bank
+    /// goes back to 0 with the next bank-0 access.
+    void write_aaf() {
+        if (!variant().has_aaf) return;
+        const bool off = aaf_ >= ic::kAafRows.size();
+        const auto& r = ic::kAafRows[off ? kDefAaf : aaf_];
+        const auto sq_lo = static_cast<std::uint8_t>(r.deltsqr & 0xff);
+        const auto shift_sq_hi = static_cast<std::uint8_t>((r.bitshift << 4) | (r.deltsqr >> 8));
+        wr(1, ic::kB1GyroConfigStatic2,
+           static_cast<std::uint8_t>(ic::kGyroStatic2Reset | (off ? ic::kGyroAafDis : 0)));
+        wr(1, ic::kB1GyroConfigStatic3, r.delt);
+        wr(1, ic::kB1GyroConfigStatic4, sq_lo);
+        wr(1, ic::kB1GyroConfigStatic5, shift_sq_hi);
+        wr(2, ic::kB2AccelConfigStatic2,
+           static_cast<std::uint8_t>((r.delt << 1) | (off ? ic::kAccelAafDis : 0)));
+        wr(2, ic::kB2AccelConfigStatic3, sq_lo);
+        wr(2, ic::kB2AccelConfigStatic4, shift_sq_hi);
     }
 
     void flush_fifo() { wr(0, ic::kSignalPathReset, ic::kFifoFlush); }
@@ -319,6 +366,7 @@ private:
     bool mismatch_ = false;
     std::uint8_t bank_ = 0xff;  // unknown until the probe writes it
     std::size_t odr_ = kDefOdr, accel_ = kDefAccel, gyro_ = kDefGyro, filter_ = kDefFilter;
+    std::size_t aaf_ = kDefAaf;
     std::vector<std::uint8_t> buf_;
     std::vector<std::string> warnings_;
     std::uint64_t fifo_overflows_ = 0, bad_headers_ = 0, invalid_packets_ = 0, not_ready_ = 0;

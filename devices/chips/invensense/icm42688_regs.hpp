@@ -154,6 +154,27 @@ inline constexpr std::array<double, 4> kAccelLsbPerG = {16384, 8192, 4096, 2048}
 inline constexpr std::array<const char*, 8> kFilterNames = {"2",  "4",  "5",  "8",
                                                             "10", "16", "20", "40"};
 
+/// Anti-alias filter (ICM-42688-P datasheet 5.2, "Anti-alias filter"): −3 dB bandwidth and its
+/// DELT, DELTSQR, BITSHIFT, written to bank 1 GYRO_CONFIG_STATIC3..5 and bank 2
+/// ACCEL_CONFIG_STATIC2..4. Reset: gyro 585 Hz (13, 170, 8), accel 1163 Hz (24, 576, 6).
+struct AafRow {
+    const char* name;  ///< menu value [Hz]
+    std::uint8_t delt;
+    std::uint16_t deltsqr;
+    std::uint8_t bitshift;
+};
+inline constexpr std::array<AafRow, 24> kAafRows = {{
+    {"42", 1, 1, 15},    {"84", 2, 4, 13},     {"126", 3, 9, 12},    {"170", 4, 16, 11},
+    {"213", 5, 25, 10},  {"258", 6, 36, 10},   {"303", 7, 49, 9},    {"348", 8, 64, 9},
+    {"394", 9, 81, 9},   {"441", 10, 100, 8},  {"488", 11, 122, 8},  {"536", 12, 144, 8},
+    {"585", 13, 170, 8}, {"634", 14, 196, 7},  {"684", 15, 224, 7},  {"734", 16, 256, 7},
+    {"785", 17, 288, 7}, {"837", 18, 324, 7},  {"890", 19, 360, 6},  {"943", 20, 400, 6},
+    {"997", 21, 440, 6}, {"1051", 22, 488, 6}, {"1107", 23, 528, 6}, {"1163", 24, 576, 6},
+}};
+inline constexpr std::uint8_t kGyroStatic2Reset = 0xa0;
+inline constexpr std::uint8_t kGyroAafDis = 0x02;   ///< GYRO_CONFIG_STATIC2 bit 1
+inline constexpr std::uint8_t kAccelAafDis = 0x01;  ///< ACCEL_CONFIG_STATIC2 bit 0
+
 /// Full-scale code → sensitivity, for the model and the tests.
 inline double gyro_lsb_per_dps(std::uint8_t fs_code) {
     for (std::size_t i = 0; i < kGyroFsCode.size(); ++i)
