@@ -325,4 +325,15 @@ void Icm42688Model::advance(double dt_s, const Vec3d& gyr, const Vec3d& acc, dou
     time_us_ = start_us + dt_s * 1e6;
 }
 
+std::uint8_t Icm42688Bank0View::read(std::uint8_t reg) {
+    m_.write(ic::kRegBankSel, 0);
+    return m_.read(reg);
+}
+
+void Icm42688Bank0View::write(std::uint8_t reg, std::uint8_t value) {
+    if ((reg & 0x7f) == ic::kRegBankSel) return;
+    m_.write(ic::kRegBankSel, 0);
+    m_.write(reg, value);
+}
+
 }  // namespace imud::models

@@ -90,6 +90,20 @@ private:
     bool odr_changed_g_ = false, odr_changed_a_ = false;
 };
 
+/// The model as a passive register file (i2c-stub) can show it: one flat file, so REG_BANK_SEL
+/// means nothing there. This view ignores writes of REG_BANK_SEL and reaches bank 0 always; the
+/// driver's bank-1/2 writes land on bank 0's reserved addresses. Players mirror through it: a
+/// copy of several writes at once can otherwise hand the model a bank switch out of order.
+class Icm42688Bank0View final : public RegisterModel {
+public:
+    explicit Icm42688Bank0View(Icm42688Model& m) : m_(m) {}
+    std::uint8_t read(std::uint8_t reg) override;
+    void write(std::uint8_t reg, std::uint8_t value) override;
+
+private:
+    Icm42688Model& m_;
+};
+
 /// One LSB of the gyro FS_SEL code [rad/s] and the accel FS_SEL code [m/s²].
 double icm42688_gyro_lsb(std::uint8_t fs_code);
 double icm42688_accel_lsb(std::uint8_t fs_code);

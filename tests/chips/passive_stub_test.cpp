@@ -136,15 +136,21 @@ void play(Mirror& mirror, chips::ChipDriver& drv, Advance advance, Consumed cons
     }
 }
 
-TEST(PassiveStub, Icm42688AsInTheKernelCase) {
+// The mirror copies after every `every` driver transfers: 1 sees each write alone, larger
+// intervals see several at once (a reset with its configuration, a bank switch with the
+// registers around it), as the player's 5 ms copies do.
+constexpr int kMirrorIntervals[] = {1, 2, 3, 4, 5, 7, 11, 13};
+
+void icm42688_on_stub(int every) {
     models::Icm42688Model model;
     PassiveFile stub;
     // The player's first copy: the power-on registers; the mirror starts from there.
     for (int r = 0; r < 0x80; ++r) stub.r[r] = model.peek(0, static_cast<std::uint8_t>(r));
+    models::Icm42688Bank0View view(model);  // what kt-imu-i2c mirrors through
     Mirror mirror(
-        stub, model, [&](std::uint8_t r) { return model.peek(0, r); }, 0x11);
+        stub, view, [&](std::uint8_t r) { return model.peek(0, r); }, 0x11);
     chips::ChipArgs a;
-    a.bus = std::make_unique<StubBus>(stub, mirror, 3);
+    a.bus = std::make_unique<StubBus>(stub, mirror, every);
     a.options = {{"fifo", "0"}, {"odr", "100"}};
     chips::inv::InvTiming t;
     t.sleep = [](std::chrono::microseconds) {};
@@ -152,27 +158,27 @@ TEST(PassiveStub, Icm42688AsInTheKernelCase) {
     drv->probe();
     mirror.pull();
     mirror.push();
-    ASSERT_DOUBLE_EQ(model.odr_hz(), 100);
+    ASSERT_DOUBLE_EQ(model.odr_hz(), 100) << "every " << every;
     EXPECT_EQ(model.peek(0, 0x4e), 0x0f);
     play(
         mirror, *drv, [&](const Played& p) { model.advance(0.01, p.gyr, p.acc, p.temp); },
-        [&] { model.read(0x2d); }, model.gyro_lsb(), model.accel_lsb(), 1 / 132.48);
+        [&] { view.read(0x2d); }, model.gyro_lsb(), model.accel_lsb(), 1 / 132.48);
 }
 
-TEST(PassiveStub, Lsm6dsoxAsInTheKernelCase) {
+void lsm6dsox_on_stub(int every) {
     models::Lsm6dsxModel model(0x6c);
     PassiveFile stub;
     for (int r = 0; r < 0x80; ++r) stub.r[r] = model.peek(static_cast<std::uint8_t>(r));
     Mirror mirror(
         stub, model, [&](std::uint8_t r) { return model.peek(r); }, 0x12);
     chips::ChipArgs a;
-    a.bus = std::make_unique<StubBus>(stub, mirror, 3);
+    a.bus = std::make_unique<StubBus>(stub, mirror, every);
     a.options = {{"fifo", "0"}, {"odr", "104"}};
     auto drv = chips::find_chip("lsm6dsox").make(std::move(a));
     drv->probe();
     mirror.pull();
     mirror.push();
-    EXPECT_EQ(model.peek(0x12), 0x44);
+    EXPECT_EQ(model.peek(0x12), 0x44) << "every " << every;
     EXPECT_EQ(model.peek(0x11) >> 4, 4);
     play(
         mirror, *drv, [&](const Played& p) { model.advance(1 / 104.0, p.gyr, p.acc, p.temp); },
@@ -180,6 +186,39 @@ TEST(PassiveStub, Lsm6dsoxAsInTheKernelCase) {
             for (std::uint8_t r = 0x20; r < 0x2e; ++r) model.read(r);
         },
         model.gyro_lsb(), model.accel_lsb(), 1 / 256.0);
+}
+
+TEST(PassiveStub, Icm42688AsInTheKernelCase) {
+    for (int every : kMirrorIntervals) {
+        SCOPED_TRACE(every);
+        icm42688_on_stub(every);
+    }
+}
+
+TEST(PassiveStub, Lsm6dsoxAsInTheKernelCase) {
+    for (int every : kMirrorIntervals) {
+        SCOPED_TRACE(every);
+        lsm6dsox_on_stub(every);
+    }
+}
+
+// Without the bank-0 view, a copy that takes a REG_BANK_SEL write together with others hands
+// the model bank-0 registers while it is in bank 1 or 2: why the player mirrors through it.
+TEST(PassiveStub, BankSwitchesOutOfOrderWithoutTheView) {
+    models::Icm42688Model model;
+    PassiveFile stub;
+    for (int r = 0; r < 0x80; ++r) stub.r[r] = model.peek(0, static_cast<std::uint8_t>(r));
+    Mirror mirror(
+        stub, model, [&](std::uint8_t r) { return model.peek(0, r); }, 0x11);
+    chips::ChipArgs a;
+    a.bus = std::make_unique<StubBus>(stub, mirror, 7);
+    a.options = {{"fifo", "0"}};
+    chips::inv::InvTiming t;
+    t.sleep = [](std::chrono::microseconds) {};
+    auto drv = chips::make_icm426xx(std::move(a), chips::kIcm42688WhoAmI, t);
+    drv->probe();
+    mirror.pull();
+    EXPECT_NE(model.peek(0, 0x4e), 0x0f);  // PWR_MGMT0 went to another bank
 }
 
 }  // namespace

@@ -9,7 +9,8 @@ namespace {
 
 class Icm42688Player final : public PlayedImu {
 public:
-    models::RegisterModel& imu() override { return chip_; }
+    // i2c-stub is one flat file: the player mirrors bank 0 only (see Icm42688Bank0View).
+    models::RegisterModel& imu() override { return view_; }
     std::uint8_t peek_imu(std::uint8_t reg) const override { return chip_.peek(0, reg); }
     models::RegisterModel* mag() override { return nullptr; }
     std::uint8_t peek_mag(std::uint8_t) const override { return 0; }
@@ -25,10 +26,11 @@ public:
         s.temp_tol = 0.51 / chips::icm426xx::kTempRegLsbPerC;
     }
     // The driver's INT_STATUS read clears DATA_RDY on the chip.
-    void consumed() override { chip_.read(chips::icm426xx::kIntStatus); }
+    void consumed() override { view_.read(chips::icm426xx::kIntStatus); }
 
 private:
     models::Icm42688Model chip_;
+    models::Icm42688Bank0View view_{chip_};
 };
 
 }  // namespace
