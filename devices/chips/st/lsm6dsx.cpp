@@ -24,7 +24,8 @@ namespace {
 
 namespace sx = lsm6dsx;
 
-constexpr int kSxResetPolls = 20;  // × 1 ms: SW_RESET clears within 50 µs (CTRL3_C)
+// × 1 ms: SW_RESET clears within 50 µs (CTRL3_C); the margin is for a chip played on i2c-stub.
+constexpr int kSxResetPolls = 100;
 
 struct SxVariant {
     const char* name;

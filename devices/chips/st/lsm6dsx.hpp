@@ -3,7 +3,7 @@
 // Probe: FUNC_CFG_ACCESS = 0 (the user page: a previous user may have left the embedded-function
 // or sensor-hub page selected); WHO_AM_I (0x6c LSM6DSO/DSOX, 0x6b ISM330DHCX: the other known
 // value is a warning and the chip runs as what was found; anything else an error, nothing
-// written but FUNC_CFG_ACCESS); CTRL3_C SW_RESET polled until it clears (≤ 20 × 1 ms); CTRL3_C
+// written but FUNC_CFG_ACCESS); CTRL3_C SW_RESET polled until it clears (≤ 100 × 1 ms); CTRL3_C
 // BDU + IF_INC; SPI: CTRL4_C I2C_disable; CTRL9_XL bit 1 (I3C off on the DSO/DSOX, DEVICE_CONF
 // on the DHCX); gyro data-ready on INT1; CTRL1_XL, CTRL2_G; FIFO: BDR_XL = BDR_GY = the ODR,
 // temperature batched at 12.5 Hz, bypass (empties it) then continuous mode.
