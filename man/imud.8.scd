@@ -377,7 +377,9 @@ counters) is in _docs/devices.md_ of the source.
 	(MPU-6050 on a GY-87 board: *qmc5883l*, *hmc5883l* or *none*, reached
 	through the I2C bypass; ICM-42688-P and the LSM6DSO family: a
 	magnetometer on the same bus, *lis3mdl* (0x1e), *lis3mdl_1c*, *lis2mdl*,
-	*mmc5983ma*, or any of the above), *ag_addr*, *mag_addr* (LSM9DS1). The chip is
+	*mmc5983ma*, or any of the above), *ag_addr*, *mag_addr* (LSM9DS1),
+	*self_test* (ICM-42688-P/ICM-42605: 1 runs the chip's self-test at the
+	probe; keep the board still; a failure is an error). The chip is
 	identified by WHO_AM_I (a wrong chip is an error naming what was found),
 	reset and configured; controls *odr*, *accel_range*, *gyro_range*, *dlpf*
 	(not on the LSM6DSO family; *mag_range*, *mag_odr* on the LSM9DS1; *aaf*,

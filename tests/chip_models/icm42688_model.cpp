@@ -240,14 +240,29 @@ void Icm42688Model::push_packet(const std::vector<std::uint8_t>& pkt) {
     if (wm > 0 && fifo_count() >= wm) reg0(ic::kIntStatus) |= ic::kIntStatusFifoThs;
 }
 
+double Icm42688Model::self_test_shift(std::size_t axis, bool gyro) const {
+    // The electrostatic self-test force moves an enabled axis by its factory response (in LSB at
+    // the configured full scale, as TDK's formula gives it); the accelerometer's needs
+    // ACCEL_ST_POWER too.
+    const std::uint8_t st = reg0(ic::kSelfTestConfig);
+    const auto bit = static_cast<unsigned>(gyro ? axis : 3 + axis);
+    if (!(st & (1u << bit))) return 0;
+    if (!gyro && !(st & ic::kSelfTestAccelPower)) return 0;
+    const unsigned fs = (reg0(gyro ? ic::kGyroConfig0 : ic::kAccelConfig0) >> 5) & 7;
+    const std::uint8_t code = gyro ? gyro_st_code[axis] : accel_st_code[axis];
+    return ic::self_test_otp_lsb(fs, code) * self_test_scale * (gyro ? gyro_lsb() : accel_lsb());
+}
+
 void Icm42688Model::sample(const Vec3d& gyr, const Vec3d& acc, double temp_c) {
     const std::uint8_t pwr = reg0(ic::kPwrMgmt0);
     const bool g_ok = gyro_on_s_ >= gyro_startup_s - kIcmEps && gyro_mode_on(pwr);
     const bool a_ok = accel_on_s_ >= accel_startup_s - kIcmEps && accel_mode_on(pwr);
     std::array<std::int16_t, 3> g{}, a{};
     for (std::size_t i = 0; i < 3; ++i) {
-        g[i] = g_ok ? icm_quantise(gyr[i], gyro_lsb()) : ic::kDataInvalid;
-        a[i] = a_ok ? icm_quantise(acc[i], accel_lsb()) : ic::kDataInvalid;
+        g[i] =
+            g_ok ? icm_quantise(gyr[i] + self_test_shift(i, true), gyro_lsb()) : ic::kDataInvalid;
+        a[i] =
+            a_ok ? icm_quantise(acc[i] + self_test_shift(i, false), accel_lsb()) : ic::kDataInvalid;
     }
     const bool temp_on = !(pwr & ic::kPwrTempDis);
     const auto t16 = temp_on ? icm_quantise(temp_c - ic::kTempOffsetC, 1.0 / ic::kTempRegLsbPerC)

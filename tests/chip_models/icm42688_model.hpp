@@ -19,8 +19,10 @@
 // FIFO_DATA popping without address increment (0xff when empty), FIFO_LOST_PKT0/1, the
 // watermark (FIFO_THS), SIGNAL_PATH_RESET FIFO_FLUSH, and a start-up time during which a
 // sensor just turned on outputs -32768.
+// Self-test: an axis enabled in SELF_TEST_CONFIG (the accelerometer's with ACCEL_ST_POWER) moves by
+// its factory response, 2620 / 2^(3 − FS) · 1.01^(ST code − 1) LSB (× self_test_scale).
 // Not modelled: packet 4 (20-bit), APEX, FSYNC, the AAF and UI filters (outputs are the input
-// quantised), user offsets, self-test responses, low-power mode timing, INT pins.
+// quantised), user offsets, low-power mode timing, INT pins.
 #pragma once
 
 #include <array>
@@ -61,6 +63,8 @@ public:
     /// Factory self-test codes (bank 1 XG/YG/ZG_ST_DATA, bank 2 XA/YA/ZA_ST_DATA), kept by reset.
     std::array<std::uint8_t, 3> gyro_st_code{0x98, 0xa1, 0x9c};
     std::array<std::uint8_t, 3> accel_st_code{0x8e, 0x92, 0x95};
+    /// The self-test response as a fraction of the factory one (1: a healthy chip).
+    double self_test_scale = 1.0;
     double gyro_startup_s = 0;   ///< outputs -32768 for this long after the gyro is turned on
     double accel_startup_s = 0;  ///< the same for the accelerometer
     std::uint64_t samples_produced = 0;
@@ -74,6 +78,7 @@ private:
     void push_packet(const std::vector<std::uint8_t>& pkt);
     std::uint16_t fifo_count() const;
     void sample(const Vec3d& gyr, const Vec3d& acc, double temp_c);
+    double self_test_shift(std::size_t axis, bool gyro) const;  // [rad/s] or [m/s²]
 
     std::array<std::array<std::uint8_t, 128>, 5> banks_{};
     std::deque<std::uint8_t> fifo_;

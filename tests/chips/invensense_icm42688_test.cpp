@@ -301,7 +301,77 @@ TEST(Icm42688, AntiAliasFilterInBanks1And2) {
     EXPECT_EQ(writes_to(r605.bus->transfers, 0x76).size(), 1u);
 }
 
+/// A rig whose waits let the chip run (still, level): the self-test needs samples.
+struct RunningIcmRig {
+    explicit RunningIcmRig(Opts opts) {
+        auto a = model_args(chip, &bus);
+        a.options = std::move(opts);
+        chips::inv::InvTiming t;
+        t.sleep = [this](std::chrono::microseconds d) {
+            chip.advance(static_cast<double>(d.count()) * 1e-6, {}, {0, 0, 9.80665}, 25);
+        };
+        drv = chips::make_icm426xx(std::move(a), chips::kIcm42688WhoAmI, t);
+    }
+    Icm42688Model chip;
+    ModelBus* bus = nullptr;
+    std::unique_ptr<chips::ChipDriver> drv;
+};
+
+TEST(Icm42688, SelfTestPassesAndReadsTheFactoryCodesInBanks1And2) {
+    RunningIcmRig rig(Opts{{"self_test", "1"}});
+    rig.drv->probe();
+    EXPECT_EQ(rig.drv->stats().at("self_test"), 1u);
+    EXPECT_EQ(rig.chip.peek(0, 0x70), 0x00);  // SELF_TEST_CONFIG off again
+    EXPECT_EQ(rig.chip.peek(0, 0x4f), 0x28);  // then the normal configuration
+    EXPECT_EQ(rig.chip.peek(0, 0x4e), 0x0f);
+    EXPECT_EQ(writes_to(rig.bus->transfers, 0x70),
+              (std::vector<std::vector<std::uint8_t>>{{0x7f}, {0x00}}));
+    bool gyro_codes = false, accel_codes = false;
+    std::uint8_t bank = 0;
+    for (const auto& t : rig.bus->transfers) {
+        if (t.write && t.reg == 0x76) bank = t.data[0];
+        if (!t.write && bank == 1 && t.reg == 0x5f && t.data.size() == 3) gyro_codes = true;
+        if (!t.write && bank == 2 && t.reg == 0x3b && t.data.size() == 3) accel_codes = true;
+    }
+    EXPECT_TRUE(gyro_codes);
+    EXPECT_TRUE(accel_codes);
+    EXPECT_THROW(IcmRig(Opts{{"self_test", "yes"}}), DeviceError);
+}
+
+TEST(Icm42688, SelfTestFailsOnAWeakResponse) {
+    RunningIcmRig rig(Opts{{"self_test", "1"}});
+    rig.chip.self_test_scale = 0.3;
+    const std::string m = [&] {
+        try {
+            rig.drv->probe();
+        } catch (const DeviceError& e) {
+            return std::string(e.what());
+        }
+        return std::string();
+    }();
+    EXPECT_NE(m.find("self-test failed"), std::string::npos) << m;
+    EXPECT_NE(m.find("gyro x response 0.30"), std::string::npos) << m;
+    EXPECT_NE(m.find("accel z"), std::string::npos) << m;
+}
+
 // --- the model ---
+
+TEST(Icm42688Model, SelfTestResponseFromTheFactoryCodes) {
+    Icm42688Model m;
+    m.write(0x4f, (3 << 5) | 6);  // ±250 dps, 1 kHz
+    m.write(0x50, (3 << 5) | 6);  // ±2 g
+    m.write(0x4e, 0x0f);
+    m.write(0x70, 0x01 | 0x08);  // EN_GX, EN_AX without ACCEL_ST_POWER
+    m.advance(0.001, {}, {}, 25);
+    const int gx = static_cast<std::int16_t>((m.peek(0, 0x25) << 8) | m.peek(0, 0x26));
+    const int ax = static_cast<std::int16_t>((m.peek(0, 0x1f) << 8) | m.peek(0, 0x20));
+    EXPECT_EQ(gx, static_cast<int>(std::lround(2620 * std::pow(1.01, 0x98 - 1))));
+    EXPECT_EQ(ax, 0);  // the accelerometer's needs ACCEL_ST_POWER
+    m.write(0x70, 0x08 | 0x40);
+    m.advance(0.001, {}, {}, 25);
+    const int ax2 = static_cast<std::int16_t>((m.peek(0, 0x1f) << 8) | m.peek(0, 0x20));
+    EXPECT_EQ(ax2, static_cast<int>(std::lround(2620 * std::pow(1.01, 0x8e - 1))));
+}
 
 TEST(Icm42688Model, ResetValuesAndBanks) {
     Icm42688Model m;

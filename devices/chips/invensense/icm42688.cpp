@@ -3,6 +3,8 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <utility>
 
@@ -12,8 +14,8 @@
 
 namespace imud::chips {
 
-const char* const kIcm426xxOptionKeys[] = {"fifo",       "mag",  "odr", "accel_range",
-                                           "gyro_range", "dlpf", "aaf", nullptr};
+const char* const kIcm426xxOptionKeys[] = {"fifo", "mag", "odr",       "accel_range", "gyro_range",
+                                           "dlpf", "aaf", "self_test", nullptr};
 
 namespace {
 
@@ -79,6 +81,7 @@ public:
         wr(0, ic::kIntConfig, ic::kInt1PushPullActiveHigh);
         wr(0, ic::kIntConfig1, 0x00);  // INT_ASYNC_RESET must be 0 for the INT pins (reg 0x64)
         wr(0, ic::kIntSource0, ic::kIntSrc0DrdyInt1 | ic::kIntSrc0FifoFullInt1);
+        if (self_test_) run_self_test();
         write_config();
         write_aaf();
         wr(0, ic::kFifoConfig1, ic::kFifo1TempEn | ic::kFifo1GyroEn | ic::kFifo1AccelEn);
@@ -161,6 +164,7 @@ public:
                                                   {"invalid_packets", invalid_packets_},
                                                   {"not_ready", not_ready_},
                                                   {"whoami_mismatch", mismatch_ ? 1u : 0u}};
+        if (self_test_) s["self_test"] = self_test_result_;
         mag_.add_stats(s);
         return s;
     }
@@ -173,6 +177,7 @@ private:
     static constexpr std::size_t kDefGyro = 6;    // ±1000 dps
     static constexpr std::size_t kDefFilter = 1;  // max(400 Hz, ODR)/4: the reset value
     static constexpr std::size_t kDefAaf = 12;    // 585 Hz: the gyro's reset value
+    static constexpr int kStSamples = 200;        // per mean, as TDK's procedure takes
 
     const IcmVariant& variant() const {
         for (const auto& v : kIcmVariants)
@@ -201,6 +206,11 @@ private:
         } else if (key == "odr" || key == "accel_range" || key == "gyro_range" || key == "dlpf" ||
                    key == "aaf") {
             set_control(key, value);
+        } else if (key == "self_test") {
+            if (value != "0" && value != "1")
+                throw DeviceError(model() + " option 'self_test': expected 0 or 1, got '" + value +
+                                  "'");
+            self_test_ = value == "1";
         } else if (key != "mag") {  // mag: checked by CompanionMag
             throw DeviceError(model() + " option '" + key + "': unknown key");
         }
@@ -265,6 +275,82 @@ private:
            static_cast<std::uint8_t>((r.delt << 1) | (off ? ic::kAccelAafDis : 0)));
         wr(2, ic::kB2AccelConfigStatic3, sq_lo);
         wr(2, ic::kB2AccelConfigStatic4, shift_sq_hi);
+    }
+
+    /// Mean of kStSamples data-register sets (gyro and accel) [LSB], -32768 sets skipped.
+    std::array<double, 6> st_average() {
+        std::array<double, 6> sum{};
+        int n = 0;
+        for (int polls = 0; n < kStSamples && polls < 3 * kStSamples; ++polls) {
+            if (rd(0, ic::kIntStatus) & ic::kIntStatusDataRdy) {
+                std::array<std::uint8_t, 12> d{};
+                bus_->read(ic::kAccelDataX1, d);
+                std::array<std::int16_t, 6> v{};
+                for (std::size_t i = 0; i < 6; ++i) v[i] = be_i16(&d[2 * i]);
+                if (std::find(v.begin(), v.end(), ic::kDataInvalid) == v.end()) {
+                    for (std::size_t i = 0; i < 6; ++i) sum[i] += v[i];
+                    ++n;
+                }
+            }
+            timing_.sleep(std::chrono::milliseconds(1));
+        }
+        if (n == 0) throw DeviceError(bus_->name() + ": " + model() + ": self-test: no data");
+        for (auto& x : sum) x /= n;
+        return sum;  // accel x y z, gyro x y z
+    }
+
+    /// TDK's self-test: gyro at ±250 dps, accel at ±2 g, 1 kHz, UI filter ODR/10; the mean output
+    /// with and without the self-test force, against the factory response of the ST codes in
+    /// banks 1 and 2. Leaves the sensors off; the normal configuration follows.
+    void run_self_test() {
+        constexpr std::uint8_t kFs250Or2g = 3 << 5, kOdr1k = 6;
+        wr(0, ic::kGyroConfig0, kFs250Or2g | kOdr1k);
+        wr(0, ic::kAccelConfig0, kFs250Or2g | kOdr1k);
+        wr(0, ic::kGyroAccelConfig0, 0x44);
+        wr(0, ic::kPwrMgmt0, ic::kPwrGyroLn | ic::kPwrAccelLn);
+        timing_.sleep(std::chrono::milliseconds(60));  // gyro start-up
+        const auto off = st_average();
+        wr(0, ic::kSelfTestConfig,
+           ic::kSelfTestGyroAll | ic::kSelfTestAccelAll | ic::kSelfTestAccelPower);
+        timing_.sleep(std::chrono::milliseconds(200));  // the oscillation settles
+        const auto on = st_average();
+        wr(0, ic::kSelfTestConfig, 0);
+        wr(0, ic::kPwrMgmt0, 0);
+        timing_.sleep(kIcmModeWait);
+        std::array<std::uint8_t, 3> gcode{}, acode{};
+        select_bank(1);
+        bus_->read(ic::kB1XgStData, gcode);
+        select_bank(2);
+        bus_->read(ic::kB2XaStData, acode);
+        std::string why;
+        const char* axis = "xyz";
+        for (std::size_t i = 0; i < 3; ++i) {
+            why += st_check("accel", axis[i], on[i] - off[i], acode[i], 50 * 16.384, 1200 * 16.384);
+            why += st_check("gyro", axis[i], on[3 + i] - off[3 + i], gcode[i], 60 * 131.0, 1e12);
+            if (std::abs(off[3 + i]) > 20 * 131.0)
+                why += std::string(" gyro ") + axis[i] + " offset over 20 dps;";
+        }
+        self_test_result_ = why.empty() ? 1 : 2;
+        if (!why.empty())
+            throw DeviceError(bus_->name() + ": " + model() + ": self-test failed:" + why);
+    }
+
+    /// "" when the response [LSB at code 3] passes; else what failed.
+    static std::string st_check(const char* sensor, char axis, double response, unsigned code,
+                                double min_abs, double max_abs) {
+        const double r = std::abs(response);
+        char buf[96];
+        if (code == 0) {  // no factory value: the absolute limits
+            if (r >= min_abs && r <= max_abs) return "";
+            std::snprintf(buf, sizeof buf, " %s %c response %.0f LSB outside the limits;", sensor,
+                          axis, r);
+            return buf;
+        }
+        const double ratio = r / ic::self_test_otp_lsb(3, code);
+        if (ratio > 0.5 && ratio < 1.5) return "";
+        std::snprintf(buf, sizeof buf, " %s %c response %.2f of the factory one (0.5..1.5);",
+                      sensor, axis, ratio);
+        return buf;
     }
 
     void flush_fifo() { wr(0, ic::kSignalPathReset, ic::kFifoFlush); }
@@ -367,6 +453,8 @@ private:
     std::uint8_t bank_ = 0xff;  // unknown until the probe writes it
     std::size_t odr_ = kDefOdr, accel_ = kDefAccel, gyro_ = kDefGyro, filter_ = kDefFilter;
     std::size_t aaf_ = kDefAaf;
+    bool self_test_ = false;
+    std::uint64_t self_test_result_ = 0;  // 1 passed, 2 failed
     std::vector<std::uint8_t> buf_;
     std::vector<std::string> warnings_;
     std::uint64_t fifo_overflows_ = 0, bad_headers_ = 0, invalid_packets_ = 0, not_ready_ = 0;

@@ -19,8 +19,12 @@
 // Banks: every register the core writes is in bank 0; the core still selects banks through one
 // cached REG_BANK_SEL write per change, as the chip keeps the bank across transfers.
 //
-// URI keys: fifo (0/1), mag (none or a mag_table() row on the same I2C bus), and the controls
-// odr, accel_range, gyro_range, dlpf as initial values.
+// Self-test (self_test=1, at the probe): TDK's procedure, ±250 dps / ±2 g at 1 kHz, means of 200
+// sets with and without SELF_TEST_CONFIG, against the factory ST codes of banks 1 and 2; a
+// failure is a DeviceError (see docs/chips.md).
+//
+// URI keys: fifo (0/1), mag (none or a mag_table() row on the same I2C bus), self_test (0/1),
+// and the controls odr, accel_range, gyro_range, dlpf, aaf as initial values.
 #pragma once
 
 #include <cstdint>

@@ -175,6 +175,23 @@ inline constexpr std::uint8_t kGyroStatic2Reset = 0xa0;
 inline constexpr std::uint8_t kGyroAafDis = 0x02;   ///< GYRO_CONFIG_STATIC2 bit 1
 inline constexpr std::uint8_t kAccelAafDis = 0x01;  ///< ACCEL_CONFIG_STATIC2 bit 0
 
+/// Self-test (TDK's ICM-426xx self-test procedure): SELF_TEST_CONFIG EN_GX/GY/GZ (bits 0..2),
+/// EN_AX/AY/AZ (bits 3..5), ACCEL_ST_POWER (bit 6, needed by the accelerometer's). The factory
+/// response of an axis, in LSB at full-scale code fs, from its ST code (bank 1 XG..ZG_ST_DATA,
+/// bank 2 XA..ZA_ST_DATA): 2620 / 2^(3 − fs) · 1.01^(code − 1). A response within (0.5, 1.5)
+/// of it passes; with a code of 0 the absolute limits apply (gyro ≥ 60 dps, accel 50..1200 mg).
+inline constexpr std::uint8_t kSelfTestGyroAll = 0x07;
+inline constexpr std::uint8_t kSelfTestAccelAll = 0x38;
+inline constexpr std::uint8_t kSelfTestAccelPower = 0x40;
+inline double self_test_otp_lsb(unsigned fs_code, unsigned st_code) {
+    double v = 2620.0;
+    for (unsigned i = fs_code; i < 3; ++i) v /= 2;  // 2620 / 2^(3 − fs)
+    for (unsigned i = 3; i < fs_code; ++i) v *= 2;
+    double k = 1;
+    for (unsigned i = 1; i < st_code; ++i) k *= 1.01;
+    return v * k;
+}
+
 /// Full-scale code → sensitivity, for the model and the tests.
 inline double gyro_lsb_per_dps(std::uint8_t fs_code) {
     for (std::size_t i = 0; i < kGyroFsCode.size(); ++i)
