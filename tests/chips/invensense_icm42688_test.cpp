@@ -6,6 +6,8 @@
 
 #include "devices/chips/chip_driver.hpp"
 #include "devices/chips/invensense/icm42688.hpp"
+#include "devices/chips/invensense/icm42688_regs.hpp"
+#include "devices/chips/invensense/icm42688_selftest.hpp"
 #include "tests/chip_models/icm42688_model.hpp"
 #include "tests/chips/invensense_test_util.hpp"
 
@@ -352,6 +354,34 @@ TEST(Icm42688, SelfTestFailsOnAWeakResponse) {
     EXPECT_NE(m.find("self-test failed"), std::string::npos) << m;
     EXPECT_NE(m.find("gyro x response 0.30"), std::string::npos) << m;
     EXPECT_NE(m.find("accel z"), std::string::npos) << m;
+}
+
+TEST(Icm42688, SelfTestVerdict) {
+    namespace ic = chips::icm426xx;
+    const std::array<std::uint8_t, 3> codes = {100, 100, 100};
+    const double g = ic::self_test_otp_lsb(3, 100);  // the factory response at code 100
+    const ic::StMeans off = {0, 0, 16384, 10, -10, 5};
+    ic::StMeans on = {g, g, 16384 + g, 10 + g, -10 - g, 5 + g};
+    EXPECT_EQ(ic::self_test_verdict(off, on, codes, codes), "");
+    on[4] = -10 - 1.6 * g;  // gyro y too strong
+    EXPECT_NE(ic::self_test_verdict(off, on, codes, codes).find("gyro y response 1.60"),
+              std::string::npos);
+    on[4] = -10 - g;
+    ic::StMeans moving = off;
+    moving[5] = 21 * 131.0;  // gyro z mean 21 dps: the board moved
+    ic::StMeans moved_on = on;
+    moved_on[5] = moving[5] + g;
+    EXPECT_NE(ic::self_test_verdict(moving, moved_on, codes, codes).find("gyro z offset"),
+              std::string::npos);
+    // Code 0: the absolute limits (accel 50..1200 mg at 16.384 LSB/mg).
+    const std::array<std::uint8_t, 3> none = {0, 0, 0};
+    ic::StMeans abs_on = {off[0] + 40 * 16.384, off[1] + 600 * 16.384, off[2] + 1300 * 16.384,
+                          off[3] + 61 * 131.0,  off[4] + 61 * 131.0,   off[5] + 61 * 131.0};
+    const std::string v = ic::self_test_verdict(off, abs_on, none, none);
+    EXPECT_NE(v.find("accel x"), std::string::npos) << v;
+    EXPECT_EQ(v.find("accel y"), std::string::npos) << v;
+    EXPECT_NE(v.find("accel z"), std::string::npos) << v;
+    EXPECT_EQ(v.find("gyro"), std::string::npos) << v;
 }
 
 // --- the model ---

@@ -3,13 +3,12 @@
 
 #include <algorithm>
 #include <array>
-#include <cmath>
-#include <cstdio>
 #include <numbers>
 #include <utility>
 
 #include "devices/chips/companion_mag.hpp"
 #include "devices/chips/invensense/icm42688_regs.hpp"
+#include "devices/chips/invensense/icm42688_selftest.hpp"
 #include "devices/format_number.hpp"
 
 namespace imud::chips {
@@ -277,9 +276,9 @@ private:
         wr(2, ic::kB2AccelConfigStatic4, shift_sq_hi);
     }
 
-    /// Mean of kStSamples data-register sets (gyro and accel) [LSB], -32768 sets skipped.
-    std::array<double, 6> st_average() {
-        std::array<double, 6> sum{};
+    /// Mean of kStSamples data-register sets (accel, gyro) [LSB], -32768 sets skipped.
+    ic::StMeans st_average() {
+        ic::StMeans sum{};
         int n = 0;
         for (int polls = 0; n < kStSamples && polls < 3 * kStSamples; ++polls) {
             if (rd(0, ic::kIntStatus) & ic::kIntStatusDataRdy) {
@@ -322,35 +321,10 @@ private:
         bus_->read(ic::kB1XgStData, gcode);
         select_bank(2);
         bus_->read(ic::kB2XaStData, acode);
-        std::string why;
-        const char* axis = "xyz";
-        for (std::size_t i = 0; i < 3; ++i) {
-            why += st_check("accel", axis[i], on[i] - off[i], acode[i], 50 * 16.384, 1200 * 16.384);
-            why += st_check("gyro", axis[i], on[3 + i] - off[3 + i], gcode[i], 60 * 131.0, 1e12);
-            if (std::abs(off[3 + i]) > 20 * 131.0)
-                why += std::string(" gyro ") + axis[i] + " offset over 20 dps;";
-        }
+        const std::string why = ic::self_test_verdict(off, on, acode, gcode);
         self_test_result_ = why.empty() ? 1 : 2;
         if (!why.empty())
             throw DeviceError(bus_->name() + ": " + model() + ": self-test failed:" + why);
-    }
-
-    /// "" when the response [LSB at code 3] passes; else what failed.
-    static std::string st_check(const char* sensor, char axis, double response, unsigned code,
-                                double min_abs, double max_abs) {
-        const double r = std::abs(response);
-        char buf[96];
-        if (code == 0) {  // no factory value: the absolute limits
-            if (r >= min_abs && r <= max_abs) return "";
-            std::snprintf(buf, sizeof buf, " %s %c response %.0f LSB outside the limits;", sensor,
-                          axis, r);
-            return buf;
-        }
-        const double ratio = r / ic::self_test_otp_lsb(3, code);
-        if (ratio > 0.5 && ratio < 1.5) return "";
-        std::snprintf(buf, sizeof buf, " %s %c response %.2f of the factory one (0.5..1.5);",
-                      sensor, axis, ratio);
-        return buf;
     }
 
     void flush_fifo() { wr(0, ic::kSignalPathReset, ic::kFifoFlush); }
