@@ -4,9 +4,14 @@
 #include "devices/chips/invensense/ak09916.hpp"
 #include "devices/chips/invensense/ak8963.hpp"
 #include "devices/chips/invensense/icm20948.hpp"
+#include "devices/chips/invensense/icm42688.hpp"
 #include "devices/chips/invensense/inv_mpu_chips.hpp"
 #include "devices/chips/mag/hmc5883l.hpp"
+#include "devices/chips/mag/lis2mdl.hpp"
+#include "devices/chips/mag/lis3mdl.hpp"
+#include "devices/chips/mag/mmc5983ma.hpp"
 #include "devices/chips/mag/qmc5883l.hpp"
+#include "devices/chips/st/lsm6dsx.hpp"
 #include "devices/chips/st/lsm9ds1.hpp"
 #include "devices/text.hpp"
 
@@ -44,9 +49,31 @@ const std::vector<ChipEntry>& chip_table() {
          0x68,
          inv::kIcm20948OptionKeys,
          inv::make_icm20948},
+        {"icm42688",
+         "TDK InvenSense ICM-42688-P accel/gyro (mag= a mag_table() row on the bus)",
+         {},
+         {0x80, 0},
+         kIcm426xxDefaultAddress,
+         kIcm426xxOptionKeys,
+         &make_icm42688},
+        {"icm42605",
+         "TDK InvenSense ICM-42605 accel/gyro (the ICM-42688-P map)",
+         {},
+         {0x80, 0},
+         kIcm426xxDefaultAddress,
+         kIcm426xxOptionKeys,
+         &make_icm42605},
         {"lsm9ds1", "ST LSM9DS1 accelerometer/gyroscope + magnetometer (2 addresses or 2 CS)",
          kLsm9ds1AgI2cQuirks, kLsm9ds1AgSpiQuirks, kLsm9ds1DefaultAddress, kLsm9ds1OptionKeys,
          &make_lsm9ds1},
+        {"lsm6dso", "ST LSM6DSO accelerometer/gyroscope (mag= a mag_table() row on the bus)",
+         kLsm6dsxI2cQuirks, kLsm6dsxSpiQuirks, kLsm6dsxDefaultAddress, kLsm6dsxOptionKeys,
+         &make_lsm6dso},
+        {"lsm6dsox", "ST LSM6DSOX accelerometer/gyroscope (mag= a mag_table() row on the bus)",
+         kLsm6dsxI2cQuirks, kLsm6dsxSpiQuirks, kLsm6dsxDefaultAddress, kLsm6dsxOptionKeys,
+         &make_lsm6dsox},
+        {"ism330dhcx", "ST ISM330DHCX accelerometer/gyroscope, up to ±4000 dps", kLsm6dsxI2cQuirks,
+         kLsm6dsxSpiQuirks, kLsm6dsxDefaultAddress, kLsm6dsxOptionKeys, &make_ism330dhcx},
     };
     // clang-format on
     return table;
@@ -60,6 +87,10 @@ const std::vector<MagEntry>& mag_table() {
         {"ak09916", 0x0c, {}, inv::make_ak09916},
         {"qmc5883l", qmc5883l::kI2cAddress, {}, &make_qmc5883l},
         {"hmc5883l", hmc5883l::kI2cAddress, {}, &make_hmc5883l},
+        {"lis3mdl", lis3mdl::kAddrHigh, {0x00, lis3mdl::kAutoInc}, &make_lis3mdl},
+        {"lis3mdl_1c", lis3mdl::kAddrLow, {0x00, lis3mdl::kAutoInc}, &make_lis3mdl},
+        {"lis2mdl", lis2mdl::kAddr, {}, &make_lis2mdl},
+        {"mmc5983ma", mmc5983ma::kAddr, {}, &make_mmc5983ma},
     };
     // clang-format on
     return table;
