@@ -29,7 +29,7 @@ struct DeviceConfig {
     std::string uri;
     std::string name;  ///< "" = derived from the URI
     std::map<std::string, std::string>
-        estimator;  ///< parameter overrides, by est::param_table() name
+        estimator;                 ///< parameter overrides, by est::param_table() name
     double declination_deg = NAN;  ///< set by hand (east positive); NaN = from [position]
 
     std::optional<Mat3> mount;      ///< sensor → body (else the URI's mount=, else identity)
