@@ -6,7 +6,7 @@
 #@ binaries: imud imuctl kt-mpu9250-i2c kt-check
 #@ timeout: 90
 kt_load i2c-dev
-kt_load i2c-stub chip_addr=0x68,0x0c
+kt_load_fresh i2c-stub chip_addr=0x68,0x0c
 kt_load gpio-sim
 kt_gpio_sim drdy 4
 bus=$(kt_i2c_stub_bus) || kt_fail "i2c-stub made no /dev/i2c-N"

@@ -8,7 +8,7 @@
 #@ binaries: imud imuctl kt-imu-i2c kt-check
 #@ timeout: 90
 kt_load i2c-dev
-kt_load i2c-stub chip_addr=0x6a
+kt_load_fresh i2c-stub chip_addr=0x6a
 kt_load gpio-sim
 kt_gpio_sim drdy 4
 bus=$(kt_i2c_stub_bus) || kt_fail "i2c-stub made no /dev/i2c-N"

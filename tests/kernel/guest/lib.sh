@@ -35,6 +35,15 @@ kt_bg() {
 # kt_load MODULE [PARAM=VALUE...]: insmod MODULE after its dependencies (the host listed them in
 # /kt/mod/MODULE.load; the case must name MODULE in its "#@ modules:" line). A module already
 # loaded stays as it is (its parameters are not changed).
+# kt_load_fresh MODULE [PARAM...]: loads MODULE anew, unloading it first when an earlier case of
+# this boot loaded it (with other parameters, or with state such as i2c-stub's registers).
+kt_load_fresh() {
+    local name
+    name=$(echo "$1" | tr - _)
+    if [ -d "/sys/module/$name" ]; then rmmod "$name" || kt_fail "cannot unload $1 (still in use)"; fi
+    kt_load "$@"
+}
+
 kt_load() {
     local m=$1 ko name last
     shift
@@ -85,6 +94,11 @@ kt_i2c_stub_bus() {
 kt_gpio_sim() {
     local c=/sys/kernel/config/gpio-sim/$1
     kt_configfs
+    # An earlier case of this boot may have left a chip of that name live: take it down first.
+    if [ -d "$c" ]; then
+        echo 0 > "$c/live" 2>/dev/null
+        rmdir "$c/bank0" "$c" || kt_fail "cannot remove the earlier gpio-sim chip $1"
+    fi
     mkdir -p "$c/bank0" || kt_fail "cannot make gpio-sim chip $1"
     echo "$2" > "$c/bank0/num_lines" && echo 1 > "$c/live" || kt_fail "cannot bring gpio-sim chip $1 live"
     KT_GPIO_CHIP=$(cat "$c/bank0/chip_name")
