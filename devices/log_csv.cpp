@@ -15,12 +15,6 @@ namespace {
 
 constexpr std::size_t kChunkBytes = 1u << 16;
 
-std::string_view trim(std::string_view s) {
-    while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
-    while (!s.empty() && (s.back() == ' ' || s.back() == '\t')) s.remove_suffix(1);
-    return s;
-}
-
 // A field quoted in an error: short, so a 10 MB field does not become a 10 MB message.
 std::string quote(std::string_view s) {
     constexpr std::size_t kMax = 40;
@@ -93,11 +87,11 @@ CsvReader::CsvReader(std::istream& in, std::string source_name)
         header.remove_prefix(3);
         offset = 3;
     }
-    if (trim(header).empty()) throw error(1, "empty header row: column names are required");
+    if (trim_blanks(header).empty()) throw error(1, "empty header row: column names are required");
     std::size_t pos = 0;
     while (true) {
         const std::size_t comma = std::min(header.find(',', pos), header.size());
-        const std::string_view name = trim(header.substr(pos, comma - pos));
+        const std::string_view name = trim_blanks(header.substr(pos, comma - pos));
         if (name.empty())
             throw error(offset + pos + 1,
                         "empty column name (column " + std::to_string(columns_.size() + 1) + ")");
@@ -204,7 +198,7 @@ bool CsvReader::next(std::vector<double>& row) {
     std::string_view text;
     do {
         if (!read_line(text)) return false;
-    } while (text.empty() || ((text[0] == ' ' || text[0] == '\t') && trim(text).empty()));
+    } while (text.empty() || ((text[0] == ' ' || text[0] == '\t') && trim_blanks(text).empty()));
     // (blank lines, often a trailing one, carry no row)
 
     const std::size_t n = columns_.size();
@@ -229,7 +223,7 @@ bool CsvReader::next(std::vector<double>& row) {
             } else {
                 comma = std::find(p, end, ',');
                 const std::string_view raw(p, static_cast<std::size_t>(comma - p));
-                const std::string_view f = trim(raw);
+                const std::string_view f = trim_blanks(raw);
                 if (const char* why = parse_number(f, row[i]))
                     throw error(
                         pos + 1 + static_cast<std::size_t>(f.data() - raw.data()),

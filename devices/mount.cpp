@@ -63,12 +63,6 @@ double determinant(const Mat3& m) {
            m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]);
 }
 
-std::string trim(std::string_view s) {
-    while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
-    while (!s.empty() && (s.back() == ' ' || s.back() == '\t')) s.remove_suffix(1);
-    return std::string(s);
-}
-
 std::string preset_names() {
     return join(mount_presets(), ", ", [](const MountPreset& p) { return p.name; });
 }
@@ -79,8 +73,8 @@ Mat3 parse_numbers(std::string_view text) {
     std::size_t pos = 0;
     while (true) {
         const auto comma = text.find(',', pos);
-        items.push_back(
-            trim(text.substr(pos, comma == std::string_view::npos ? comma : comma - pos)));
+        items.emplace_back(
+            trim_blanks(text.substr(pos, comma == std::string_view::npos ? comma : comma - pos)));
         if (comma == std::string_view::npos) break;
         pos = comma + 1;
     }
@@ -143,7 +137,7 @@ Mat3 checked_rotation(const Mat3& m) {
 }
 
 Mat3 parse_mount(std::string_view text) {
-    const std::string name = trim(text);
+    const std::string name(trim_blanks(text));
     for (const MountPreset& p : kPresets)
         if (name == p.name) return p.m;
     // A word where numbers belong is a mistyped preset, not a count error.

@@ -1,11 +1,18 @@
-// Lists in messages: "vectornav, witmotion, mip, text". Header-only and free of project
-// includes, so the daemon and imuctl use it too (ipc/ has no list to join).
+// Text helpers: lists in messages ("vectornav, witmotion, mip, text"), trimming. Header-only and
+// free of project includes, so the daemon and imuctl use it too (ipc/ has no list to join).
 #pragma once
 
 #include <string>
 #include <string_view>
 
 namespace imud {
+
+/// `s` without leading and trailing spaces and tabs.
+inline std::string_view trim_blanks(std::string_view s) {
+    while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
+    while (!s.empty() && (s.back() == ' ' || s.back() == '\t')) s.remove_suffix(1);
+    return s;
+}
 
 /// The items joined by `sep`; each item is what `name` makes of it (anything a std::string can
 /// be appended with: std::string, const char*, std::string_view).

@@ -9,7 +9,7 @@
 namespace imud {
 namespace {
 
-std::string error_of(const std::string& text) {
+std::string mount_error_of(const std::string& text) {
     try {
         check_device_mounts(parse_config(text, "imud.conf"));
     } catch (const ConfigError& e) {
@@ -54,7 +54,7 @@ TEST(MountConfig, UriMountAndMagFollowingIt) {
 }
 
 TEST(MountConfig, NonRotationsAreRefusedWithTheirPlace) {
-    const std::string scaled = error_of(R"([[device]]
+    const std::string scaled = mount_error_of(R"([[device]]
 uri = "sim:"
 mount = [[2, 0, 0], [0, 1, 0], [0, 0, 1]]
 )");
@@ -63,30 +63,30 @@ mount = [[2, 0, 0], [0, 1, 0], [0, 0, 1]]
               std::string::npos)
         << scaled;
     const std::string mirror =
-        error_of("[[device]]\nuri = \"sim:\"\nmag_mount = \"-1,0,0,0,1,0,0,0,1\"\n");
+        mount_error_of("[[device]]\nuri = \"sim:\"\nmag_mount = \"-1,0,0,0,1,0,0,0,1\"\n");
     EXPECT_NE(mirror.find("device[0].mag_mount"), std::string::npos) << mirror;
     EXPECT_NE(mirror.find("(a reflection)"), std::string::npos) << mirror;
-    EXPECT_NE(error_of("[[device]]\nuri = \"sim:\"\nmount = [[1, 0, 0], [0, 1, 0]]\n")
+    EXPECT_NE(mount_error_of("[[device]]\nuri = \"sim:\"\nmount = [[1, 0, 0], [0, 1, 0]]\n")
                   .find("expected 3 rows"),
               std::string::npos);
-    EXPECT_NE(error_of("[[device]]\nuri = \"sim:\"\nmount = [[1, 0], [0, 1, 0], [0, 0, 1]]\n")
+    EXPECT_NE(mount_error_of("[[device]]\nuri = \"sim:\"\nmount = [[1, 0], [0, 1, 0], [0, 0, 1]]\n")
                   .find("row 1: expected 3 numbers"),
               std::string::npos);
     EXPECT_NE(
-        error_of("[[device]]\nuri = \"sim:\"\nmount = [[1, 0, \"0\"], [0, 1, 0], [0, 0, 1]]\n")
+        mount_error_of("[[device]]\nuri = \"sim:\"\nmount = [[1, 0, \"0\"], [0, 1, 0], [0, 0, 1]]\n")
             .find("row 1: expected a number"),
         std::string::npos);
-    EXPECT_NE(error_of("[[device]]\nuri = \"sim:\"\nmount = [[nan, 0, 0], [0, 1, 0], [0, 0, 1]]\n")
+    EXPECT_NE(mount_error_of("[[device]]\nuri = \"sim:\"\nmount = [[nan, 0, 0], [0, 1, 0], [0, 0, 1]]\n")
                   .find("an element is not finite"),
               std::string::npos);
-    EXPECT_NE(error_of("[[device]]\nuri = \"sim:\"\nmount = 1\n").find("expected [["),
+    EXPECT_NE(mount_error_of("[[device]]\nuri = \"sim:\"\nmount = 1\n").find("expected [["),
               std::string::npos);
-    EXPECT_NE(error_of("[[device]]\nuri = \"sim:\"\nmount = \"sideways\"\n").find("unknown preset"),
+    EXPECT_NE(mount_error_of("[[device]]\nuri = \"sim:\"\nmount = \"sideways\"\n").find("unknown preset"),
               std::string::npos);
 }
 
 TEST(MountConfig, AUriNonRotationNamesTheDevice) {
-    const std::string e = error_of(R"([[device]]
+    const std::string e = mount_error_of(R"([[device]]
 uri = "sim:?mount=1,0,0,0,1,0,0,0,2"
 name = "desk"
 )");
@@ -95,7 +95,7 @@ name = "desk"
         << e;
     EXPECT_NE(e.find("[[1,0,0],[0,1,0],[0,0,2]] is not a rotation"), std::string::npos) << e;
     // A URI that does not parse is the device's own problem, reported when it opens.
-    EXPECT_EQ(error_of("[[device]]\nuri = \"no-colon\"\n"), "");
+    EXPECT_EQ(mount_error_of("[[device]]\nuri = \"no-colon\"\n"), "");
 }
 
 }  // namespace
