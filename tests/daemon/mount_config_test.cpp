@@ -72,17 +72,19 @@ mount = [[2, 0, 0], [0, 1, 0], [0, 0, 1]]
     EXPECT_NE(mount_error_of("[[device]]\nuri = \"sim:\"\nmount = [[1, 0], [0, 1, 0], [0, 0, 1]]\n")
                   .find("row 1: expected 3 numbers"),
               std::string::npos);
-    EXPECT_NE(
-        mount_error_of("[[device]]\nuri = \"sim:\"\nmount = [[1, 0, \"0\"], [0, 1, 0], [0, 0, 1]]\n")
-            .find("row 1: expected a number"),
-        std::string::npos);
-    EXPECT_NE(mount_error_of("[[device]]\nuri = \"sim:\"\nmount = [[nan, 0, 0], [0, 1, 0], [0, 0, 1]]\n")
-                  .find("an element is not finite"),
+    EXPECT_NE(mount_error_of(
+                  "[[device]]\nuri = \"sim:\"\nmount = [[1, 0, \"0\"], [0, 1, 0], [0, 0, 1]]\n")
+                  .find("row 1: expected a number"),
               std::string::npos);
+    EXPECT_NE(
+        mount_error_of("[[device]]\nuri = \"sim:\"\nmount = [[nan, 0, 0], [0, 1, 0], [0, 0, 1]]\n")
+            .find("an element is not finite"),
+        std::string::npos);
     EXPECT_NE(mount_error_of("[[device]]\nuri = \"sim:\"\nmount = 1\n").find("expected [["),
               std::string::npos);
-    EXPECT_NE(mount_error_of("[[device]]\nuri = \"sim:\"\nmount = \"sideways\"\n").find("unknown preset"),
-              std::string::npos);
+    EXPECT_NE(
+        mount_error_of("[[device]]\nuri = \"sim:\"\nmount = \"sideways\"\n").find("unknown preset"),
+        std::string::npos);
 }
 
 TEST(MountConfig, AUriNonRotationNamesTheDevice) {
