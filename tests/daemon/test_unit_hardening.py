@@ -172,7 +172,15 @@ def under(path, top):
 
 def sandbox_filesystem(spec):
     check(libc.unshare(CLONE_NEWNS), "unshare")
-    mount(None, "/", None, MS_REC | MS_PRIVATE)
+    try:
+        mount(None, "/", None, MS_REC | MS_PRIVATE)
+    except OSError as e:
+        if e.errno != errno.EINVAL:
+            raise
+        # systemd's sandbox needs / to be a mount point, as it is on a booted system, in a VM or
+        # a container (docker, systemd-nspawn); a plain chroot's / is a directory.
+        raise OSError(e.errno, "/ is not a mount point (a plain chroot?): run the tests in a VM or "
+                      "a container, or bind-mount the chroot onto itself first") from None
     writable = list(spec["writable"])
     # PrivateTmp=yes: fresh /tmp and /var/tmp; the test's directory (the state and runtime
     # directories' stand-in) is carried over into the new /tmp.
