@@ -84,6 +84,12 @@ public:
     virtual ControlValue get_control(const std::string& name) const;
     virtual void set_control(const std::string& name, const ControlValue& value);
 
+    /// Opaque device state the daemon saves with the estimator's, under "device" in the state
+    /// file (BNO055: its calibration profile); "" = none. Any thread.
+    virtual std::string saved_state() const { return {}; }
+    /// The saved text of an earlier run, given before start(), which applies it.
+    virtual void restore_state(const std::string& /*state*/) {}
+
 protected:
     Device() = default;
 };

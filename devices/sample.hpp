@@ -15,6 +15,7 @@ enum SampleField : std::uint8_t {
     kHasAcc = 1u << 1,
     kHasMag = 1u << 2,
     kHasTemp = 1u << 3,
+    kHasDevQuat = 1u << 4,  ///< dev_quat: the device's own attitude (BNO055 in a fusion mode)
 };
 
 struct Sample {
@@ -25,7 +26,9 @@ struct Sample {
     Vec3d gyr{};  ///< angular rate [rad/s], sensor frame
     Vec3d acc{};  ///< specific force [m/s²], sensor frame
     Vec3d mag{};  ///< magnetic field [µT], sensor frame
-    double temp_c = NAN;     ///< die temperature [°C]
+    double temp_c = NAN;  ///< die temperature [°C]
+    /// The device's own attitude quaternion w, x, y, z in its own convention (not mounted).
+    std::array<double, 4> dev_quat{1, 0, 0, 0};
     std::uint8_t valid = 0;  ///< SampleField bits
 
     bool has(SampleField f) const { return (valid & f) != 0; }

@@ -51,6 +51,12 @@ public:
     /// What the user should hear since the last call (after probe(): "WHO_AM_I 0x70 is mpu6500;
     /// running as mpu6500"). A chip core has no log: the backend puts these in its status.
     virtual std::vector<std::string> take_warnings() { return {}; }
+    /// Opaque chip state the daemon saves with the device's state (BNO055: its calibration
+    /// profile); "" = nothing to save.
+    virtual std::string saved_state() const { return {}; }
+    /// What an earlier run's saved_state() returned, given before probe() (which applies it).
+    /// Text the chip does not recognise is ignored.
+    virtual void restore_state(const std::string& /*state*/) {}
 
 protected:
     ChipDriver() = default;

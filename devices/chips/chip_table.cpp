@@ -1,5 +1,6 @@
 // The chip and magnetometer tables. A new chip adds its folder under devices/chips/ and one row
 // here; the bus backend (devices/busdev/bus_device.cpp) looks chips up by the URI's `chip=`.
+#include "devices/chips/bosch/bno055.hpp"
 #include "devices/chips/chip_driver.hpp"
 #include "devices/chips/invensense/ak09916.hpp"
 #include "devices/chips/invensense/ak8963.hpp"
@@ -74,6 +75,8 @@ const std::vector<ChipEntry>& chip_table() {
          &make_lsm6dsox},
         {"ism330dhcx", "ST ISM330DHCX accelerometer/gyroscope, up to ±4000 dps", kLsm6dsxI2cQuirks,
          kLsm6dsxSpiQuirks, kLsm6dsxDefaultAddress, kLsm6dsxOptionKeys, &make_ism330dhcx},
+        {"bno055", "Bosch BNO055 9-axis with fusion (mode=amg|ndof; also serial: protocol=bno055)",
+         {}, {}, 0x28, kBno055OptionKeys, &make_bno055},
     };
     // clang-format on
     return table;
