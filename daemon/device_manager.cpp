@@ -178,6 +178,8 @@ void DeviceManager::open_slot(Slot& slot, bool rate_given, std::uint32_t id) {
         std::lock_guard status_lock(status_mu_);
         pending_status_.emplace_back(id, st);
     };
+    // Device state (BNO055: its calibration profile) goes in before the device opens.
+    if (store_) slot.device->restore_state(store_->load_device(slot.device->info().stable_id));
     slot.device->start(ctx);
     // Some backends learn their rate only when open (replay reads it from the file).
     slot.info = slot.device->info();
@@ -209,7 +211,7 @@ bool DeviceManager::remove(const std::string& name) {
     if (store_) {
         try {
             store_->save(gone->info.stable_id, gone->estimator.state(),
-                         est::method_name(gone->params.method));
+                         est::method_name(gone->params.method), gone->device->saved_state());
         } catch (const std::exception&) {
             // Reported by the periodic save as well; removal must not fail on a full disk.
         }
@@ -300,7 +302,7 @@ void DeviceManager::drain_status_locked() {
         if (changed && st.state == DeviceState::vanished && store_) {
             try {
                 store_->save(s.info.stable_id, s.estimator.state(),
-                             est::method_name(s.params.method));
+                             est::method_name(s.params.method), s.device->saved_state());
             } catch (const std::exception& e) {
                 st.message += "; saving its state failed: " + std::string(e.what());
             }
@@ -400,6 +402,8 @@ ipc::SampleReport DeviceManager::report_of(const Slot& s, const Sample& smp, con
     r.has_mag = in.has_mag;
     r.temp_c = smp.temp_c;
     r.has_temp = in.has_temp;
+    r.has_device_quat = smp.has(kHasDevQuat);
+    r.device_quat = smp.dev_quat;
     r.gyro_corrected = to_array(out.gyr_corrected);
     r.bias = to_array(out.bias);
     r.bias_sigma = out.bias_sigma;
@@ -526,19 +530,19 @@ bool DeviceManager::reset_estimator(const std::string& name) {
 }
 
 std::vector<std::string> DeviceManager::save_all() {
-    std::vector<std::tuple<std::string, est::State, std::string>> snapshot;
+    std::vector<std::tuple<std::string, est::State, std::string, std::string>> snapshot;
     {
         std::lock_guard lock(mu_);
         for (const auto& s : slots_)
             if (s && s->samples > 0)
                 snapshot.emplace_back(s->info.stable_id, s->estimator.state(),
-                                      est::method_name(s->params.method));
+                                      est::method_name(s->params.method), s->device->saved_state());
     }
     std::vector<std::string> problems;
     if (!store_) return problems;
-    for (const auto& [id, st, method] : snapshot) {
+    for (const auto& [id, st, method, device_state] : snapshot) {
         try {
-            store_->save(id, st, method);
+            store_->save(id, st, method, device_state);
         } catch (const std::exception& e) {
             problems.push_back(std::string("saving state of ") + id + ": " + e.what());
         }

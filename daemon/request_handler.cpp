@@ -92,7 +92,10 @@ std::vector<std::string> RequestHandler::poll(const ipc::Request& r) {
     for (const auto& rep : latest) {
         imu.push_back(parsed(ipc::encode(rep, ipc::Stream::raw)));
         corrected.push_back(parsed(ipc::encode(rep, ipc::Stream::corrected)));
-        att.push_back(parsed(ipc::encode(rep, ipc::Stream::attitude)));
+        // One ATT line, or two when the device has its own attitude (att_source "device").
+        const std::string att_lines = ipc::encode(rep, ipc::Stream::attitude);
+        for (std::size_t b = 0, e; (e = att_lines.find('\n', b)) != std::string::npos; b = e + 1)
+            att.push_back(parsed(att_lines.substr(b, e - b + 1)));
         bias.push_back(parsed(ipc::encode(rep, ipc::Stream::bias)));
     }
     json j = {{"class", "POLL"}, {"t_ns", monotonic_ns()}, {"active", latest.size()},

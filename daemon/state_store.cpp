@@ -53,13 +53,14 @@ std::string StateStore::path_for(const std::string& stable_id) const {
 }
 
 void StateStore::save(const std::string& stable_id, const est::State& state,
-                      const std::string& method) {
+                      const std::string& method, const std::string& device_state) {
     if (is_protected(stable_id)) return;  // load() said so once; the device status keeps saying it
     nlohmann::json doc = {{"format", kFormat},
                           {"version", kFormatVersion},
                           {"stable_id", stable_id},
                           {"method", method},
                           {"estimator", est::state_to_json(state)}};
+    if (!device_state.empty()) doc["device"] = device_state;
     const std::string text = doc.dump() + "\n";
     const std::string final_path = path_for(stable_id);
     const std::string tmp = final_path + ".tmp";
@@ -155,6 +156,18 @@ std::optional<std::string> StateStore::read_file(const std::string& stable_id,
     }
     ::close(fd);
     return text;
+}
+
+std::string StateStore::load_device(const std::string& stable_id) {
+    std::string why;
+    const auto text = read_file(stable_id, &why);
+    if (!text) return {};
+    const nlohmann::json doc = nlohmann::json::parse(*text, nullptr, /*allow_exceptions=*/false);
+    if (!doc.is_object() || doc.value("format", "") != kFormat ||
+        doc.value("version", 0) != kFormatVersion || doc.value("stable_id", "") != stable_id)
+        return {};
+    const auto it = doc.find("device");
+    return it != doc.end() && it->is_string() ? it->get<std::string>() : std::string();
 }
 
 std::optional<est::State> StateStore::load(const std::string& stable_id, std::string* problem) {

@@ -18,7 +18,12 @@ public:
 
     /// Throws std::system_error on an I/O failure (the caller reports it and carries on).
     /// Does nothing for an id whose file load() could not read (see load).
-    void save(const std::string& stable_id, const est::State& state, const std::string& method);
+    /// `device_state` (Device::saved_state(), opaque) is kept under "device" when not empty.
+    void save(const std::string& stable_id, const est::State& state, const std::string& method,
+              const std::string& device_state = {});
+    /// The "device" text of the file, "" when there is none or the file is not a good one
+    /// (load() says why).
+    std::string load_device(const std::string& stable_id);
 
     /// nullopt when there is no file. A corrupt or foreign file yields nullopt and `problem`
     /// says why; it is never fatal and never blocks (a FIFO or device node is refused, not

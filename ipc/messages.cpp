@@ -128,6 +128,30 @@ double heading_deg(double heading_rad) {
     return h;
 }
 
+void append_quat(std::string& out, const std::array<double, 4>& q) {
+    const bool quat_ok =
+        std::isfinite(q[0]) && std::isfinite(q[1]) && std::isfinite(q[2]) && std::isfinite(q[3]);
+    if (!quat_ok) return;  // all four or nothing: a partial quaternion is meaningless
+    out += ",\"quat\":{\"w\":";
+    append_json_number(out, q[0]);
+    out += ",\"x\":";
+    append_json_number(out, q[1]);
+    out += ",\"y\":";
+    append_json_number(out, q[2]);
+    out += ",\"z\":";
+    append_json_number(out, q[3]);
+    out += '}';
+}
+
+// The device's own attitude: the quaternion as the device gave it, nothing derived from it
+// (its axes and reference are the device's, not imud's ENU).
+void append_device_att(std::string& out, const SampleReport& r) {
+    append_head(out, "ATT", r);
+    out += ",\"att_source\":\"device\"";
+    append_quat(out, r.device_quat);
+    out += "}\n";
+}
+
 void append_att(std::string& out, const SampleReport& r) {
     append_head(out, "ATT", r);
     // A heading never referenced is not a heading: with `none`, heading and yaw are left out.
@@ -145,19 +169,7 @@ void append_att(std::string& out, const SampleReport& r) {
         append_num_field(out, "mag_heading", heading_deg(r.mag_heading));
     append_num_field(out, "declination", r.declination * kDeg);
     append_num_field(out, "heading_age_s", r.heading_age_s);
-    const bool quat_ok = std::isfinite(r.quat[0]) && std::isfinite(r.quat[1]) &&
-                         std::isfinite(r.quat[2]) && std::isfinite(r.quat[3]);
-    if (quat_ok) {  // all four or nothing: a partial quaternion is meaningless
-        out += ",\"quat\":{\"w\":";
-        append_json_number(out, r.quat[0]);
-        out += ",\"x\":";
-        append_json_number(out, r.quat[1]);
-        out += ",\"y\":";
-        append_json_number(out, r.quat[2]);
-        out += ",\"z\":";
-        append_json_number(out, r.quat[3]);
-        out += '}';
-    }
+    append_quat(out, r.quat);
     append_bool_field(out, "stationary", r.stationary);
     append_bool_field(out, "mag_disturbed", r.mag_disturbed);
     out += "}\n";
@@ -249,7 +261,10 @@ void encode_to(std::string& out, const SampleReport& r, Stream s) {
     switch (s) {
         case Stream::raw: append_imu(out, r, false); break;
         case Stream::corrected: append_imu(out, r, true); break;
-        case Stream::attitude: append_att(out, r); break;
+        case Stream::attitude:
+            append_att(out, r);
+            if (r.has_device_quat && quat_finite(r.device_quat)) append_device_att(out, r);
+            break;
         case Stream::bias: append_bias(out, r); break;
         case Stream::corrected_lin_acc: append_imu(out, r, true, true); break;
     }

@@ -65,6 +65,11 @@ struct SampleReport {
     /// Linear acceleration [m/s²] in ENU: acc rotated by quat, minus g on up (sent on request).
     std::array<double, 3> lin_acc{};
     bool has_lin_acc = false;  ///< lin_acc holds a value (the sample had acc)
+
+    /// The device's own attitude (BNO055 in NDOF mode), w, x, y, z in its own convention: sent
+    /// as a second ATT line with "att_source":"device" after imud's own.
+    std::array<double, 4> device_quat{1, 0, 0, 0};
+    bool has_device_quat = false;
 };
 
 /// The output streams a client can WATCH; the values are bits so sets fit in one byte.
@@ -82,7 +87,9 @@ inline constexpr std::array<Stream, 5> kAllStreams{Stream::raw, Stream::correcte
 /// "raw", "corrected", "attitude", "bias", "lin_acc" (the WATCH keys).
 const char* stream_name(Stream s);
 
-/// One line for one stream: IMU (kind raw or corrected), ATT or BIAS.
+/// One line for one stream: IMU (kind raw or corrected), ATT or BIAS. The attitude stream is
+/// two lines when the device gave its own attitude (has_device_quat): imud's ATT, then the
+/// device's.
 std::string encode(const SampleReport& r, Stream s);
 /// Same, appended to `out` (lets the server build one buffer per sample).
 void encode_to(std::string& out, const SampleReport& r, Stream s);

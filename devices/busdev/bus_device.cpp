@@ -45,6 +45,7 @@ BusDevice::BusDevice(DeviceInfo info, BusLoopOptions options, ChipFactory make_c
 BusDevice::~BusDevice() { stop(); }
 
 void BusDevice::probe_and_replay(chips::ChipDriver& chip) {
+    chip.restore_state(saved_state());  // the newest the chip had (a reconnect), else the file's
     chip.probe();
     std::vector<std::pair<std::string, ControlValue>> saved;
     {
@@ -122,6 +123,16 @@ void BusDevice::set_control(const std::string& name, const ControlValue& value) 
     saved_.emplace_back(name, value);
     controls_ = chip_->controls();
     info_.rate_hz = chip_->odr_hz();
+}
+
+std::string BusDevice::saved_state() const {
+    std::lock_guard lock(stats_mu_);
+    return chip_state_;
+}
+
+void BusDevice::restore_state(const std::string& state) {
+    std::lock_guard lock(stats_mu_);
+    chip_state_ = state;
 }
 
 void BusDevice::close() {
@@ -210,16 +221,19 @@ void BusDevice::read_chip(std::vector<std::int64_t>& events, std::vector<Sample>
     chips::ChipReadResult r;
     double odr = 0;
     std::map<std::string, std::uint64_t> cstats;
+    std::string cstate;
     {
         std::lock_guard lock(chip_mu_);
         r = chip_->read(out);
         odr = chip_->odr_hz();
         cstats = chip_->stats();
+        cstate = chip_->saved_state();
     }
     const std::int64_t read_ns = mono_ns();
     {
         std::lock_guard lock(stats_mu_);
         chip_stats_ = std::move(cstats);
+        if (!cstate.empty()) chip_state_ = std::move(cstate);
     }
     ++reads_;
     if (r.fifo_overflow) ++overflows_;

@@ -97,6 +97,11 @@ public:
     /// replayed after a reconnect. Throws DeviceError while the device is vanished.
     void set_control(const std::string& name, const ControlValue& value) override;
 
+    /// The chip's saved_state() as of its last read; before that, what restore_state() gave.
+    std::string saved_state() const override;
+    /// Given to the chip before every probe (start and each reconnect).
+    void restore_state(const std::string& state) override;
+
 private:
     struct Opened {
         std::unique_ptr<chips::ChipDriver> chip;
@@ -127,8 +132,9 @@ private:
     std::vector<std::pair<std::string, ControlValue>> saved_;  // in the order they were set
     std::unique_ptr<gpio::EventSource> events_;  // reader thread only (and start/stop)
 
-    mutable std::mutex stats_mu_;  // guards chip_stats_
+    mutable std::mutex stats_mu_;  // guards chip_stats_, chip_state_
     std::map<std::string, std::uint64_t> chip_stats_;
+    std::string chip_state_;  // the chip's saved_state(), or the one restored
     std::atomic<std::uint64_t> reads_{0}, bus_errors_{0}, missed_{0}, overflows_{0},
         clock_mismatch_{0};
 

@@ -5,6 +5,7 @@ add_executable(ipc_tests
   test_iso_time.cpp
   test_watch.cpp
   test_lin_acc.cpp
+  test_device_att.cpp
   test_paths.cpp
   test_client.cpp
   test_server.cpp
