@@ -128,10 +128,12 @@ double heading_deg(double heading_rad) {
     return h;
 }
 
+bool quat_finite(const std::array<double, 4>& q) {
+    return std::isfinite(q[0]) && std::isfinite(q[1]) && std::isfinite(q[2]) && std::isfinite(q[3]);
+}
+
 void append_quat(std::string& out, const std::array<double, 4>& q) {
-    const bool quat_ok =
-        std::isfinite(q[0]) && std::isfinite(q[1]) && std::isfinite(q[2]) && std::isfinite(q[3]);
-    if (!quat_ok) return;  // all four or nothing: a partial quaternion is meaningless
+    if (!quat_finite(q)) return;  // all four or nothing: a partial quaternion is meaningless
     out += ",\"quat\":{\"w\":";
     append_json_number(out, q[0]);
     out += ",\"x\":";
