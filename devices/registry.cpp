@@ -1,6 +1,7 @@
 // The table of backends. A new backend adds its folder and one row here.
 #include "devices/registry.hpp"
 
+#include "devices/busdev/bno055_uart_device.hpp"
 #include "devices/busdev/bus_device.hpp"
 #include "devices/common_keys.hpp"
 #include "devices/hid/hid_device.hpp"
@@ -11,6 +12,13 @@
 
 namespace imud {
 namespace {
+
+// serial: is the streaming protocols' backend, except for the BNO055's register protocol,
+// which is polled like a bus chip (devices/busdev/bno055_uart_device).
+std::unique_ptr<Device> make_serial_any(const DeviceUri& uri) {
+    if (uri.get("protocol", "") == kBno055UartProtocol) return make_bno055_uart_device(uri);
+    return make_serial_device(uri);
+}
 
 struct Backend {
     const char* scheme;
@@ -25,7 +33,7 @@ constexpr Backend kBackends[] = {
      make_sim_device},
     {"replay", "play an IMU log back: replay:/path/log.csv?speed=1|N|max&loop=0|1",
      make_replay_device},
-    {"serial", nullptr, make_serial_device, serial_summary},
+    {"serial", nullptr, make_serial_any, serial_summary},
     {"iio", "Linux IIO IMU: iio:[NAME|iio:deviceN]?buffer=1|0&rate=HZ&trigger=NAME",
      make_iio_device},
     {"hid", "HID IMU via hidraw: hid:VID:PID[:SERIAL]?profile=auto|sensors|NAME&rate=HZ&force=0|1",

@@ -145,7 +145,7 @@ void SerialDevice::stamp(std::vector<serial::DecodedSample>& decoded, std::int64
 
 std::string serial_summary() {
     return "serial IMU: serial:/dev/ttyUSB0?protocol=" + serial::protocol_names("|") +
-           "&baud=115200";
+           "&baud=115200, or protocol=bno055[&mode=amg|ndof] (BNO055 UART, polled)";
 }
 
 std::unique_ptr<Device> make_serial_device(const DeviceUri& uri) {

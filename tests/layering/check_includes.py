@@ -42,7 +42,8 @@ RULES = [
     ("", "devices/gpio", [r"^gpiod"], "all libgpiod code is in devices/gpio/"),
 ]
 # Pure decoders: no fd, termios or thread (the serial device owns those).
-PURE_DECODERS = ["vectornav", "witmotion", "mip", "text_lines", "checksums", "decoder"]
+PURE_DECODERS = ["vectornav", "witmotion", "mip", "text_lines", "checksums", "decoder",
+                 "bno055_uart"]
 DECODER_FORBIDDEN = [r"^termios\.h$", r"^unistd\.h$", r"^fcntl\.h$", r"^poll\.h$", r"^thread$",
                      r"^sys/"]
 
