@@ -70,8 +70,9 @@ std::optional<Response> ResponseParser::feed(std::span<const std::uint8_t> in, s
                     return std::move(cur_);
                 }
                 if (b == 0 || b > kMaxLen) {  // not a length: the BB was noise
-                    garbage_ += 2;
+                    ++garbage_;
                     state_ = State::header;
+                    --used;  // this byte may start the real response
                     break;
                 }
                 want_ = b;

@@ -17,6 +17,7 @@ set(IMUD_FUZZ_TARGETS
     "serial_witmotion:imud_devices"
     "serial_mip:imud_devices"
     "serial_text:imud_devices"
+    "serial_bno055:imud_devices"
     "hid_descriptor:imud_devices"
     "hid_report:imud_devices"
     "iio_scan:imud_devices"

@@ -59,6 +59,13 @@ TEST(Bno055UartFrames, AZeroLengthIsNotAHeader) {
     ASSERT_TRUE(r);
     EXPECT_EQ(r->status, u::kWriteSuccess);
     EXPECT_EQ(p.garbage_bytes(), 2u);
+    // A BB whose "length" is the EE of the real response: only the BB is garbage.
+    u::ResponseParser q;
+    const Bytes t{0xbb, 0xee, 0x03};
+    r = q.feed(t, used);
+    ASSERT_TRUE(r);
+    EXPECT_EQ(r->status, u::kWriteFail);
+    EXPECT_EQ(q.garbage_bytes(), 1u);
 }
 
 TEST(Bno055UartBus, ReadsWritesAndRetriesOverRunThroughAPty) {
