@@ -79,7 +79,8 @@ With *--json*: the *DEVICES* object.
 	imud drives at their usual addresses on _BUS_ (/dev/i2c-N): WHO_AM_I of
 	the MPU-6050/6500/9250 and ICM-42688-P/ICM-42605 at 0x68/0x69, the
 	ICM-20948 (register 0) there too, LSM9DS1, LSM6DSO/LSM6DSOX and
-	ISM330DHCX at 0x6a/0x6b, and the magnetometers AK8963 (0x0c), QMC5883L
+	ISM330DHCX at 0x6a/0x6b, the BNO055 (CHIP_ID, register 0) at 0x28/0x29,
+	and the magnetometers AK8963 (0x0c), QMC5883L
 	(0x0d), HMC5883L, LIS3MDL, LIS2MDL (0x1e), LIS3MDL (0x1c), MMC5983MA
 	(0x30). Only reads: nothing is written, so a chip left in another register
 	bank or page by its last user is not seen. Each line gives the address,

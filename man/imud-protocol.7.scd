@@ -626,6 +626,21 @@ The estimated attitude, one per sample.
  "z":-0.8775},"stationary":false,"mag_disturbed":false}
 ```
 
+imud's own *ATT* has no *att_source* field. A device that computes its own
+attitude (the BNO055 with *mode=ndof*) adds, after imud's *ATT* of the same
+sample, a second *ATT* with the same *device*, *seq*, *t_ns*, *time* and
+*time_tai*, *"att_source":"device"* and only *quat*: the device's quaternion
+as the device reports it (its own axes and reference; the device's *mount* is
+not applied, no heading, pitch or roll is derived). Sent only for samples that
+carry one; *?POLL*'s *att* array then holds both. A client that wants only
+imud's estimate skips *ATT* objects that have *att_source*.
+
+```
+{"class":"ATT","device":"bno","seq":77,"t_ns":81234567890,
+ "time":"2026-12-21T17:10:03.123456Z","att_source":"device",
+ "quat":{"w":0.7071,"x":0,"y":0,"z":0.7071}}
+```
+
 ## BIAS
 
 The estimated gyroscope bias: one per sample when watched, and the reply to

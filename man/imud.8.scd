@@ -204,7 +204,9 @@ _/var/lib/imud/<id>.json_
 	characters of the id other than letters, digits, *-*, *\_* and *.* are
 	replaced by *\_*, e.g. _sim-1.json_). A JSON object with *format*
 	("imud-estimator-state"), *version* (1), *stable_id*, *method* and
-	*estimator*. Written every *save_interval_s* seconds, when a device is
+	*estimator*, and *device* where the device has a state of its own (the
+	BNO055's calibration profile, "bno055-calib:" and 44 hex digits), given
+	back to the device before it opens. Written every *save_interval_s* seconds, when a device is
 	removed and at stop, atomically (temporary file, fsync, rename), so a
 	crash leaves the old or the new file. A corrupt or foreign file, one that
 	cannot be read (permissions), a directory, FIFO or device node in its
@@ -367,13 +369,23 @@ imud then does not start. The presets and the frame are in *imud.conf*(5).
 	unfinished frame of the old connection is discarded (counted as garbage).
 	The stable id is usb-_serial_-_protocol_ where the USB device has a serial
 	number, else serial-_node_-_protocol_.
+	With *protocol=bno055* the tty is a Bosch BNO055 in its UART mode (PS1
+	high): not a stream but the chip's register protocol (request *AA*, answer
+	*BB*/*EE*), polled at *rate* (100 Hz) by the same chip core as *chip=bno055*
+	on I2C; keys *baud* (115200), *rate*, *reconnect*, *mode*. Counters and
+	controls are those of the I2C chip. Recommended on a Raspberry Pi, whose
+	I2C controller mishandles the BNO055's clock stretching.
 
 *i2c:*_/dev/i2c-N_*?chip=*_C_[*&addr=*_A_][*&drdy=*_gpiochipN:LINE_[*&edge=*_E_]][*&*_key_*=*_value_...]
 	A chip on the host's I2C bus through i2c-dev. _C_ is a row of the chip
 	table: *mpu6050*, *mpu6500*, *mpu9250* (with its AK8963), *icm20948* (with
 	its AK09916), *lsm9ds1* (accel/gyro and magnetometer at two addresses),
 	*icm42688*, *icm42605* (0x68/0x69), *lsm6dso*, *lsm6dsox*, *ism330dhcx*
-	(0x6a/0x6b).
+	(0x6a/0x6b), *bno055* (0x28/0x29; *mode=amg* raw sensors, *mode=ndof* also
+	the chip's own quaternion as a second *ATT* with *att_source* "device";
+	counters *calib_sys*, *calib_gyr*, *calib_acc*, *calib_mag* 0..3; the
+	calibration profile, read when all four reach 3, is saved with the
+	device's state and written back, in CONFIG mode, at the next open).
 	Transfers are combined I2C_RDWR messages where the adapter can, SMBus
 	I2C-block reads of at most 32 bytes where it only does SMBus (i2c-stub is
 	one). *addr* is the 7-bit address (the chip's default). *drdy* names a GPIO

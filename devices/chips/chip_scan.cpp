@@ -21,6 +21,7 @@ const std::vector<ScanSignature>& scan_signatures() {
         {"lsm9ds1", false, {0x6a, 0x6b}, 0x0f, 1, {0x68}},
         {"lsm6dsox", false, {0x6a, 0x6b}, 0x0f, 1, {0x6c}},  // or lsm6dso: the same WHO_AM_I
         {"ism330dhcx", false, {0x6a, 0x6b}, 0x0f, 1, {0x6b}},
+        {"bno055", false, {0x28, 0x29}, 0x00, 1, {0xa0}},  // CHIP_ID, page 0 only
         {"ak8963", true, {0x0c, 0}, 0x00, 1, {0x48}},
         {"qmc5883l", true, {0x0d, 0}, 0x0d, 1, {0xff}},
         {"hmc5883l", true, {0x1e, 0}, 0x0a, 3, {'H', '4', '3'}},

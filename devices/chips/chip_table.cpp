@@ -75,8 +75,13 @@ const std::vector<ChipEntry>& chip_table() {
          &make_lsm6dsox},
         {"ism330dhcx", "ST ISM330DHCX accelerometer/gyroscope, up to ±4000 dps", kLsm6dsxI2cQuirks,
          kLsm6dsxSpiQuirks, kLsm6dsxDefaultAddress, kLsm6dsxOptionKeys, &make_ism330dhcx},
-        {"bno055", "Bosch BNO055 9-axis with fusion (mode=amg|ndof; also serial: protocol=bno055)",
-         {}, {}, 0x28, kBno055OptionKeys, &make_bno055},
+        {"bno055",
+         "Bosch BNO055 9-axis with fusion (mode=amg|ndof; also serial: protocol=bno055)",
+         {},
+         {},
+         0x28,
+         kBno055OptionKeys,
+         &make_bno055},
     };
     // clang-format on
     return table;

@@ -6,6 +6,7 @@
 #include "devices/chips/bosch/bno055.hpp"
 #include "devices/chips/bosch/bno055_regs.hpp"
 #include "devices/chips/chip_driver.hpp"
+#include "devices/chips/chip_scan.hpp"
 #include "tests/chip_models/bno055_model.hpp"
 
 namespace imud {
@@ -229,6 +230,28 @@ TEST(Bno055, ModelRefusesCalibrationWritesOutsideConfig) {
     chip.write(0x3d, 0x07);  // within 19 ms of the switch into CONFIG: ignored
     EXPECT_EQ(chip.early_writes, 1);
     EXPECT_EQ(chip.mode(), 0x00);
+}
+
+// The scan finds it by CHIP_ID at both addresses, writes nothing, and misses a chip left on
+// page 1 (PAGE_ID cannot be set by a read-only scan).
+TEST(Bno055, ScanFindsItByChipIdAt0x28And0x29) {
+    models::Bno055Model a, b, paged;
+    paged.write(0x07, 1);
+    std::map<std::uint8_t, models::Bno055Model*> at{{0x28, &a}, {0x29, &b}};
+    auto opener = [&](std::uint8_t addr) -> std::unique_ptr<bus::RegisterBus> {
+        const auto it = at.find(addr);
+        if (it == at.end()) throw bus::BusError("NACK");
+        return std::make_unique<ModelBus>(*it->second, "i2c-1");
+    };
+    auto hits = chips::scan_i2c(opener);
+    ASSERT_EQ(hits.size(), 2u);
+    EXPECT_EQ(hits[0].address, 0x28);
+    EXPECT_EQ(hits[0].row, "bno055");
+    EXPECT_EQ(hits[1].address, 0x29);
+    EXPECT_EQ(a.modes.size() + b.modes.size(), 0u);
+    EXPECT_EQ(a.peek(0x3d), 0x00);  // still in CONFIG: nothing written
+    at = {{0x28, &paged}};
+    EXPECT_TRUE(chips::scan_i2c(opener).empty());
 }
 
 }  // namespace
