@@ -6,7 +6,7 @@ find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
 add_library(kt_players STATIC players/truth.cpp players/stub_mirror.cpp players/gpio_sim_line.cpp
                               players/played_mpu9250.cpp players/played_icm42688.cpp
-                              players/played_lsm6dsox.cpp)
+                              players/played_lsm6dsox.cpp players/played_bno055.cpp)
 target_include_directories(kt_players PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(kt_players PUBLIC imud_chip_models imud_devices)
 

@@ -1,14 +1,14 @@
-// kt-imu-i2c: plays an ICM-42688-P or an LSM6DSOX on i2c-stub for the kernel tier's
-// i2c-icm42688 and i2c-lsm6dsox cases. Like kt-mpu9250-i2c (i2c-stub is a passive register
-// file), but it mirrors the driver's writes into the model every few milliseconds, not only
-// once a sample: these chips' resets are polled by the driver (ICM INT_STATUS RESET_DONE,
+// kt-imu-i2c: plays an ICM-42688-P, an LSM6DSOX or a BNO055 on i2c-stub for the kernel tier's
+// i2c-icm42688, i2c-lsm6dsox and i2c-bno055 cases. Like kt-mpu9250-i2c (i2c-stub is a passive
+// register file), but it mirrors the driver's writes into the model every few milliseconds, not
+// only once a sample: these chips' resets are polled by the driver (ICM INT_STATUS RESET_DONE,
 // LSM6DSOX CTRL3_C SW_RESET) within tens of milliseconds, less than a sample period.
 // Every period it hands the previous sample to the model as read (status bits clear), steps the
 // model one sample along the known trajectory, copies it into the stub, pulses the gpio-sim line
 // and logs the sample with the pulse's time window. Until the driver turns the sensors on
 // (ODR 0) it produces no sample.
 //
-//   kt-imu-i2c --chip icm42688|lsm6dsox --bus /dev/i2c-0 --pull /sys/.../sim_gpio0/pull
+//   kt-imu-i2c --chip icm42688|lsm6dsox|bno055 --bus /dev/i2c-0 --pull /sys/.../sim_gpio0/pull
 //              --truth truth.csv [--period-ms 50] [--mirror-ms 5] [--ready FILE]
 #include <cstdio>
 #include <ctime>
@@ -44,9 +44,9 @@ int run(int argc, char** argv) {
     CLI::App app{"plays an ICM-42688-P or LSM6DSOX on i2c-stub, data-ready on a gpio-sim line"};
     std::string chip_name, bus, pull, truth_path, ready;
     double period_ms = 50, mirror_ms = 5;
-    app.add_option("--chip", chip_name, "icm42688 (at 0x68) or lsm6dsox (at 0x6a)")
+    app.add_option("--chip", chip_name, "icm42688 (at 0x68), lsm6dsox (at 0x6a), bno055 (at 0x28)")
         ->required()
-        ->check(CLI::IsMember({"icm42688", "lsm6dsox"}));
+        ->check(CLI::IsMember({"icm42688", "lsm6dsox", "bno055"}));
     app.add_option("--bus", bus, "/dev/i2c-N of i2c-stub")->required();
     app.add_option("--pull", pull, "the gpio-sim line's sysfs pull attribute")->required();
     app.add_option("--truth", truth_path, "truth log to write (CSV)")->required();
@@ -61,9 +61,14 @@ int run(int argc, char** argv) {
         std::fprintf(stderr, "kt-imu-i2c: %s: %s\n", bus.c_str(),
                      adapter_has_plain_i2c(bus) ? "adapter does plain I2C (I2C_RDWR)"
                                                 : "adapter is SMBus-only (no I2C_FUNC_I2C)");
-        const bool icm = chip_name == "icm42688";
-        const PlayedChip pc = icm ? PlayedChip{0x68, 0x11} : PlayedChip{0x6a, 0x12};
-        auto chip = icm ? make_played_icm42688() : make_played_lsm6dsox();
+        const bool icm = chip_name == "icm42688", bno = chip_name == "bno055";
+        // The BNO055 is not reset by the driver: PAGE_ID stands in (it changes nothing).
+        const PlayedChip pc = icm   ? PlayedChip{0x68, 0x11}
+                              : bno ? PlayedChip{0x28, 0x07}
+                                    : PlayedChip{0x6a, 0x12};
+        auto chip = icm   ? make_played_icm42688()
+                    : bno ? make_played_bno055()
+                          : make_played_lsm6dsox();
         StubMirror imu(bus, pc.address, 0x80, chip->imu(),
                        [&](std::uint8_t r) { return chip->peek_imu(r); }, {}, {pc.reset_register});
         imu.push();

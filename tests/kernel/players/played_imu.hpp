@@ -45,5 +45,7 @@ std::unique_ptr<PlayedImu> make_played_mpu9250();
 std::unique_ptr<PlayedImu> make_played_icm42688();
 /// The LSM6DSOX player (no magnetometer).
 std::unique_ptr<PlayedImu> make_played_lsm6dsox();
+/// The BNO055 player (magnetometer in the same register file).
+std::unique_ptr<PlayedImu> make_played_bno055();
 
 }  // namespace imud::kernel_tier
