@@ -6,7 +6,7 @@
         print(c.version["release"], [d["path"] for d in c.devices()])
         print(c.bias())                      # the BIAS object of the only device
         for obj in c.watch(streams=("attitude",), rate=10):
-            if obj["class"] == "ATT":
+            if obj["class"] == "ATT" and "att_source" not in obj:  # imud's own
                 print(obj.get("heading"), obj["heading_ref"], obj["pitch"], obj["roll"])
 
 Standard library only; Python 3.9 or newer.

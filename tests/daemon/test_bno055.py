@@ -116,6 +116,12 @@ class Bno055Test(DaemonTest):
         poll = Client(d.socket).request("?POLL;", "POLL")
         self.assertEqual(sorted("att_source" in a for a in poll["att"]), [False, True])
         c.close()
+        # imuctl watch shows imud's attitude: no row made of the device's ATT (no pitch there).
+        out = d.imuctl("watch", "--csv", "-n", "5", "--streams", "attitude").stdout.splitlines()
+        header = out[0].split(",")
+        rows = [dict(zip(header, line.split(","))) for line in out[1:]]
+        self.assertEqual(len(rows), 5, out)
+        self.assertTrue(all(r["pitch_deg"] != "" for r in rows), out)
 
     def test_the_calibration_profile_is_saved_and_written_back_in_config_mode(self):
         link, chip = self.chip()

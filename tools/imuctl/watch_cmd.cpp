@@ -177,6 +177,8 @@ void register_watch(CLI::App& app, GlobalOptions& g) {
                 continue;
             }
             if (!is_stream(cls)) continue;
+            // A device's own attitude (BNO055 NDOF) rides beside imud's ATT: the rows show imud's.
+            if (cls == "ATT" && j->contains("att_source")) continue;
             const Key key = key_of(*j);
             Row& r = rows[key];
             if (cls == "IMU" && j->value("kind", "") == "raw")
