@@ -373,7 +373,8 @@ imud then does not start. The presets and the frame are in *imud.conf*(5).
 	high): not a stream but the chip's register protocol (request *AA*, answer
 	*BB*/*EE*), polled at *rate* (100 Hz) by the same chip core as *chip=bno055*
 	on I2C; keys *baud* (115200), *rate*, *reconnect*, *mode*. Counters and
-	controls are those of the I2C chip. Recommended on a Raspberry Pi, whose
+	controls are those of the I2C chip, plus *uart_retries* (BUS_OVER_RUN
+	answers asked again) and *uart_garbage_bytes*. Recommended on a Raspberry Pi, whose
 	I2C controller mishandles the BNO055's clock stretching.
 
 *i2c:*_/dev/i2c-N_*?chip=*_C_[*&addr=*_A_][*&drdy=*_gpiochipN:LINE_[*&edge=*_E_]][*&*_key_*=*_value_...]

@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <memory>
 #include <span>
 #include <string>
@@ -42,6 +43,9 @@ public:
     virtual void write(std::uint8_t reg, std::span<const std::uint8_t> data) = 0;
     /// Largest burst one read() call turns into a single transfer (SMBus: 32).
     virtual std::size_t max_burst() const = 0;
+    /// The bus's own counters, for the chip core to pass on in its stats() (the BNO055's UART
+    /// protocol: retries, garbage bytes); most buses have none.
+    virtual std::map<std::string, std::uint64_t> stats() const { return {}; }
 
     std::uint8_t read_u8(std::uint8_t reg) {
         std::uint8_t v = 0;

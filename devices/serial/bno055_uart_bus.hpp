@@ -28,6 +28,10 @@ public:
 
     std::uint64_t garbage_bytes() const { return parser_.garbage_bytes(); }
     std::uint64_t retries() const { return retries_; }
+    /// uart_retries, uart_garbage_bytes.
+    std::map<std::string, std::uint64_t> stats() const override {
+        return {{"uart_retries", retries_}, {"uart_garbage_bytes", parser_.garbage_bytes()}};
+    }
 
 private:
     bno055_uart::Response transact(const std::vector<std::uint8_t>& request, const char* what,

@@ -93,6 +93,7 @@ TEST(Bno055UartDevice, NdofSamplesThroughThePty) {
     test::Bno055UartPlayer chip;
     const Vec3d acc{0.3, -0.2, 9.8}, gyr{0.05, 0.1, -0.15}, mag{22, 3, -41};
     const double h = std::sqrt(0.5);
+    chip.over_run_next = 1;  // the chip busy once: asked again, counted
     auto dev = make_device("serial:" + chip.path + "?protocol=bno055&mode=ndof&rate=50");
     EXPECT_EQ(dev->info().driver, "serial");
     EXPECT_EQ(dev->info().stable_id, "serial-" + chip.path + "-bno055");
@@ -129,6 +130,8 @@ TEST(Bno055UartDevice, NdofSamplesThroughThePty) {
     const auto st = dev->stats();
     EXPECT_EQ(st.at("calib_mag"), 3u);
     EXPECT_EQ(st.at("calib_sys"), 0u);
+    EXPECT_GE(st.at("uart_retries"), 1u);  // the player's BUS_OVER_RUN at the start
+    EXPECT_EQ(st.at("uart_garbage_bytes"), 0u);
 }
 
 TEST(Bno055UartDevice, BadKeysAreRefused) {

@@ -119,10 +119,16 @@ public:
     }
 
     std::map<std::string, std::uint64_t> stats() const override {
-        return {{"calib_sys", (calib_ >> 6) & 3u}, {"calib_gyr", (calib_ >> 4) & 3u},
-                {"calib_acc", (calib_ >> 2) & 3u}, {"calib_mag", calib_ & 3u},
-                {"sys_status", sys_status_},       {"sys_err", sys_err_},
-                {"sys_errors", sys_errors_},       {"profile_reads", profile_reads_}};
+        std::map<std::string, std::uint64_t> s = bus_->stats();  // the UART's retries, ...
+        s.insert({{"calib_sys", (calib_ >> 6) & 3u},
+                  {"calib_gyr", (calib_ >> 4) & 3u},
+                  {"calib_acc", (calib_ >> 2) & 3u},
+                  {"calib_mag", calib_ & 3u},
+                  {"sys_status", sys_status_},
+                  {"sys_err", sys_err_},
+                  {"sys_errors", sys_errors_},
+                  {"profile_reads", profile_reads_}});
+        return s;
     }
     std::vector<std::string> take_warnings() override { return std::exchange(warnings_, {}); }
 
