@@ -85,5 +85,26 @@ TEST(DeviceState, SavedUnderDeviceAndRestoredBeforeTheNextStart) {
     std::filesystem::remove_all(dir);
 }
 
+TEST(DeviceState, ADeviceValueOfAnotherTypeIsIgnored) {
+    char tmpl[] = "/tmp/imud-devstate-XXXXXX";
+    const std::string dir = mkdtemp(tmpl);
+    StateStore store(dir);
+    for (const char* device : {"42", "{\"a\":1}", "null"}) {
+        std::ofstream(store.path_for("x"))
+            << R"({"format":"imud-estimator-state","version":1,)"
+            << R"("stable_id":"x","method":"hybrid","device":)" << device << "}";
+        EXPECT_EQ(store.load_device("x"), "") << device;
+    }
+    std::ofstream(store.path_for("x")) << R"({"format":"imud-estimator-state","version":1,)"
+                                       << R"("stable_id":"x","device":"profile"})";
+    EXPECT_EQ(store.load_device("x"), "profile");  // the same file with a string: taken
+    std::ofstream(store.path_for("x")) << R"({"format":"imud-estimator-state","version":1,)"
+                                       << R"("stable_id":"y","device":"profile"})";
+    EXPECT_EQ(store.load_device("x"), "");  // another device's file
+    std::ofstream(store.path_for("x")) << "not json";
+    EXPECT_EQ(store.load_device("x"), "");
+    std::filesystem::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace imud
