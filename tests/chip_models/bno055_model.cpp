@@ -25,6 +25,7 @@ void Bno055Model::reset() {
     regs_[0x01] = b::kAccIdValue;
     regs_[0x02] = b::kMagIdValue;
     regs_[0x03] = b::kGyrIdValue;
+    regs_[b::kStResult] = st_result;  // what a copy of the register file (peek) shows
     regs_[0x3b] = 0x80;  // UNIT_SEL reset value: Android orientation, m/s², dps, degrees, °C
     regs_[b::kOprMode] = b::kModeConfig;
     regs_[0x41] = 0x24;  // AXIS_MAP_CONFIG
@@ -42,6 +43,7 @@ std::uint8_t Bno055Model::read(std::uint8_t reg) {
     if (page_ != 0) return reg == b::kPageId ? page_ : 0;
     if (reg == b::kChipId) return chip_id;
     if (reg == b::kCalibStat) return calib_stat;
+    if (reg == b::kStResult) return st_result;
     if (reg == b::kSysStatus) {
         const std::uint8_t m = regs_[b::kOprMode];
         return m == b::kModeConfig ? 0 : (m >= 0x08 ? 5 : 6);

@@ -5,9 +5,9 @@
 // configuration and calibration registers (UNIT_SEL, PWR_MODE, 0x55..0x6a) writable only in
 // CONFIG mode (other writes counted in `refused_writes` and ignored), data registers driven
 // by advance(): accel, mag, gyro at UNIT_SEL's scales, the quaternion in NDOF mode, TEMP,
-// CALIB_STAT (settable), SYS_STATUS (0 in CONFIG, 5 fusion, 6 no fusion). Not modelled:
-// page 1 sensor configuration, interrupts, self-test, the fusion itself (the quaternion given
-// to advance() is what the chip shows).
+// CALIB_STAT and ST_RESULT (settable), SYS_STATUS (0 in CONFIG, 5 fusion, 6 no fusion). Not
+// modelled: page 1 sensor configuration, interrupts, self-test, the fusion itself (the quaternion
+// given to advance() is what the chip shows).
 #pragma once
 
 #include <array>
@@ -36,6 +36,7 @@ public:
 
     std::uint8_t chip_id = 0xa0;
     std::uint8_t calib_stat = 0;
+    std::uint8_t st_result = 0x0f;  ///< ST_RESULT: every part of the power-on self-test passed
     /// Every OPR_MODE value written and accepted, in order; every calibration-area write in
     /// CONFIG mode (register, value) with the mode it came in.
     std::vector<std::uint8_t> modes;

@@ -87,6 +87,18 @@ TEST(Bno055, WrongChipIdIsNamed) {
     EXPECT_NE(msg.find("i2c-1@0x28"), std::string::npos) << msg;
 }
 
+TEST(Bno055, AFailedSelfTestIsAWarningNamingThePart) {
+    BnoRig rig;
+    rig.chip.st_result = 0x0b;  // gyroscope failed
+    rig.drv->probe();
+    const auto w = rig.drv->take_warnings();
+    ASSERT_EQ(w.size(), 1u);
+    EXPECT_NE(w[0].find("gyroscope"), std::string::npos) << w[0];
+    EXPECT_EQ(w[0].find("accelerometer"), std::string::npos) << w[0];
+    EXPECT_NE(w[0].find("0x0b"), std::string::npos) << w[0];
+    EXPECT_EQ(rig.chip.mode(), chips::bno055::kModeAmg);  // still runs
+}
+
 TEST(Bno055, BadModeOptionAndSpiRefused) {
     EXPECT_NE(error_of([] {
                   BnoRig rig(Opts{{"mode", "imu"}});

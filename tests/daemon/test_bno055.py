@@ -28,6 +28,7 @@ class Bno055Uart:
         self.regs = bytearray(128)
         self.regs[0:4] = bytes([0xA0, 0xFB, 0x32, 0x0F])
         self.regs[0x3B] = 0x80
+        self.regs[0x36] = 0x0F  # ST_RESULT: the power-on self-test passed
         self.lock = threading.Lock()
         self.events = []  # ("mode", m) and ("calib", reg, value, mode)
         self.stop = False
@@ -107,6 +108,7 @@ class Bno055Test(DaemonTest):
         dev_att = c.until("ATT", pred=lambda o: "att_source" in o)
         self.assertEqual(dev_att["att_source"], "device")
         self.assertEqual(dev_att["device"], link)
+        self.assertNotIn("self-test", Client(d.socket).request("?DEVICES;", "DEVICES")["devices"][0].get("message", ""))
         self.assertAlmostEqual(dev_att["quat"]["w"], h, places=3)
         self.assertAlmostEqual(dev_att["quat"]["z"], h, places=3)
         self.assertNotIn("heading", dev_att)

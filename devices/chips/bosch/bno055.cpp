@@ -48,6 +48,7 @@ public:
             throw DeviceError("bno055 on " + bus_->name() + ": CHIP_ID 0x00 reads " +
                               format_hex_byte(id[0]) + " (expected 0xa0)");
         check_sub_ids(id);
+        check_self_test(bus_->read_u8(b::kStResult));
         set_mode(b::kModeConfig);
         bus_->write_u8(b::kPwrMode, b::kPwrNormal);
         bus_->write_u8(b::kSysTrigger, 0x00);  // internal oscillator, no self-test or reset
@@ -145,6 +146,19 @@ private:
         warnings_.push_back("bno055: ACC/MAG/GYR_ID read " + format_hex_byte(id[1]) + "/" +
                             format_hex_byte(id[2]) + "/" + format_hex_byte(id[3]) +
                             " (expected 0xfb/0x32/0x0f)");
+    }
+
+    // The chip tests itself at power-on (ids of its three sensors, the MCU's memory); a
+    // failed part is reported, not refused: its readings may still be usable.
+    void check_self_test(std::uint8_t st) {
+        if ((st & b::kStAllPassed) == b::kStAllPassed) return;
+        static constexpr const char* kParts[4] = {"accelerometer", "magnetometer", "gyroscope",
+                                                  "microcontroller"};
+        std::string failed;
+        for (unsigned i = 0; i < 4; ++i)
+            if (!(st & (1u << i))) failed += (failed.empty() ? "" : ", ") + std::string(kParts[i]);
+        warnings_.push_back("bno055: power-on self-test failed (ST_RESULT " + format_hex_byte(st) +
+                            "): " + failed);
     }
 
     void set_mode(std::uint8_t mode) {

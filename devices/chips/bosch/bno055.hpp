@@ -8,7 +8,8 @@
 // beside the raw readings, which the chip compensates in its fusion modes.
 //
 // probe(): PAGE_ID 0, identity (CHIP_ID 0xa0 is required; ACC/MAG/GYR_ID other than
-// 0xfb/0x32/0x0f are reported as a warning), CONFIG mode, normal power, internal clock, SI
+// 0xfb/0x32/0x0f are reported as a warning), the power-on self-test result ST_RESULT 0x36
+// (a failed part is a warning), CONFIG mode, normal power, internal clock, SI
 // units (m/s², rad/s, °C), the saved calibration profile if one was given (restore_state, the
 // 22 bytes 0x55..0x6a, writable only in CONFIG mode), then the operating mode. Each mode
 // change waits its switching time (table 3-6).

@@ -26,6 +26,9 @@ inline constexpr std::uint8_t kLiaData = 0x28;
 inline constexpr std::uint8_t kGrvData = 0x2e;
 inline constexpr std::uint8_t kTemp = 0x34;       ///< int8, 1 °C per LSB (UNIT_SEL bit 4 = 0)
 inline constexpr std::uint8_t kCalibStat = 0x35;  ///< SYS[7:6] GYR[5:4] ACC[3:2] MAG[1:0]
+/// Power-on self-test result (3.9.1), 1 = passed: ACC bit 0, MAG bit 1, GYR bit 2, MCU bit 3.
+inline constexpr std::uint8_t kStResult = 0x36;
+inline constexpr std::uint8_t kStAllPassed = 0x0f;
 inline constexpr std::uint8_t kSysStatus = 0x39;  ///< 0 idle, 1 error, 5 fusion, 6 no fusion
 inline constexpr std::uint8_t kSysErr = 0x3a;
 inline constexpr std::uint8_t kUnitSel = 0x3b;
