@@ -1,6 +1,7 @@
 // BNO055 UART frames; see bno055_uart.hpp.
 #include "devices/serial/bno055_uart.hpp"
 
+#include <algorithm>
 #include <stdexcept>
 
 #include "devices/format_number.hpp"
@@ -38,8 +39,14 @@ std::vector<std::uint8_t> read_request(std::uint8_t reg, std::size_t len) {
 
 std::vector<std::uint8_t> write_request(std::uint8_t reg, std::span<const std::uint8_t> data) {
     check_len(data.size());
-    std::vector<std::uint8_t> out{kStart, kOpWrite, reg, static_cast<std::uint8_t>(data.size())};
-    out.insert(out.end(), data.begin(), data.end());
+    // Sized once and filled in place: GCC 12 at -O2 takes insert() after a 4-byte initializer
+    // list for an out-of-bounds memcpy (-Warray-bounds, a false positive).
+    std::vector<std::uint8_t> out(4 + data.size());
+    out[0] = kStart;
+    out[1] = kOpWrite;
+    out[2] = reg;
+    out[3] = static_cast<std::uint8_t>(data.size());
+    std::copy(data.begin(), data.end(), out.begin() + 4);
     return out;
 }
 
