@@ -12,13 +12,14 @@
 #include "devices/byte_order.hpp"
 #include "devices/chips/companion_mag.hpp"
 #include "devices/chips/st/lsm6dsx_regs.hpp"
+#include "devices/chips/st/lsm6dsx_shub.hpp"
 #include "devices/format_number.hpp"
 #include "devices/units.hpp"
 
 namespace imud::chips {
 
-const char* const kLsm6dsxOptionKeys[] = {"fifo",        "mag",        "odr",
-                                          "accel_range", "gyro_range", nullptr};
+const char* const kLsm6dsxOptionKeys[] = {"fifo", "mag",         "mag_bus",    "shub_pullup",
+                                          "odr",  "accel_range", "gyro_range", nullptr};
 
 namespace {
 
@@ -47,14 +48,20 @@ std::size_t sx_index(const std::array<const char*, N>& names, const std::string&
 
 class Lsm6dsx final : public ChipDriver {
 public:
-    Lsm6dsx(ChipArgs args, const SxVariant& v)
+    Lsm6dsx(ChipArgs args, const SxVariant& v, sx::ShubSleep sleep)
         : bus_(std::move(args.bus)),
           open_aux_(std::move(args.open_aux)),
           spi_(args.spi),
           var_(&v),
-          mag_(v.name, option(args.options, "mag")) {
+          mag_(v.name, host_mag(v.name, args.options)),
+          sleep_(std::move(sleep)) {
         if (!bus_) throw DeviceError(std::string(v.name) + ": no register bus");
         for (const auto& [k, val] : args.options) apply_option(k, val);
+        if (option(args.options, "mag_bus") == "shub")
+            shub_.emplace(v.name, option(args.options, "mag"), shub_pullup_);
+        else if (args.options.contains("shub_pullup"))
+            throw DeviceError(std::string(v.name) +
+                              " option 'shub_pullup': only with mag_bus=shub");
     }
 
     void probe() override {
@@ -75,11 +82,17 @@ public:
         apply();
         mag_.open(open_aux_, spi_, bus_->name());
         mag_.set_host_odr(odr_hz());
+        if (shub_) {
+            // The hub's one-shots take a few accelerometer periods each; the FIFO words of
+            // that time are dropped by re-arming it.
+            shub_->open(*bus_, odr_hz(), fifo_, sleep_);
+            rearm_fifo();
+        }
         probed_ = true;
     }
 
     std::string model() const override { return var_->name; }
-    bool has_mag() const override { return mag_.present(); }
+    bool has_mag() const override { return mag_.present() || (shub_ && shub_->present()); }
     double odr_hz() const override { return sx::kOdrHz[odr_]; }
 
     ChipReadResult read(std::vector<Sample>& out) override {
@@ -87,6 +100,7 @@ public:
         ChipReadResult res = fifo_ ? read_fifo(out) : read_registers(out);
         res.samples = out.size() - first;
         mag_.poll(out, first);
+        if (shub_ && !fifo_) shub_->poll(*bus_, out, first);
         return res;
     }
 
@@ -128,6 +142,7 @@ public:
         if (!probed_) return;
         apply();
         mag_.set_host_odr(odr_hz());
+        if (shub_) shub_->set_host_odr(odr_hz());
     }
 
     std::map<std::string, std::uint64_t> stats() const override {
@@ -137,6 +152,7 @@ public:
                                                   {"not_ready", not_ready_},
                                                   {"whoami_mismatch", mismatch_ ? 1u : 0u}};
         mag_.add_stats(s);
+        if (shub_) shub_->add_stats(s);
         return s;
     }
 
@@ -151,6 +167,14 @@ private:
         const auto it = o.find(key);
         return it == o.end() ? std::string() : it->second;
     }
+    /// The `mag=` row for CompanionMag: none when the magnetometer sits behind the hub.
+    static std::string host_mag(const char* chip, const std::map<std::string, std::string>& o) {
+        const std::string bus = option(o, "mag_bus");
+        if (bus.empty() || bus == "host") return option(o, "mag");
+        if (bus == "shub") return "none";
+        throw DeviceError(std::string(chip) + " option 'mag_bus': expected host or shub, got '" +
+                          bus + "'");
+    }
 
     void apply_option(const std::string& key, const std::string& value) {
         if (key == "fifo") {
@@ -162,7 +186,12 @@ private:
                 throw DeviceError(model() + " option 'fifo': expected 0 or 1, got '" + value + "'");
         } else if (key == "odr" || key == "accel_range" || key == "gyro_range") {
             set_control(key, value);
-        } else if (key != "mag") {
+        } else if (key == "shub_pullup") {
+            if (value != "0" && value != "1")
+                throw DeviceError(model() + " option 'shub_pullup': expected 0 or 1, got '" +
+                                  value + "'");
+            shub_pullup_ = value == "1";
+        } else if (key != "mag" && key != "mag_bus") {
             throw DeviceError(model() + " option '" + key + "': unknown key");
         }
     }
@@ -196,9 +225,14 @@ private:
         bus_->write_u8(sx::kCtrl2G,
                        static_cast<std::uint8_t>((code << 4) | sx::kGyroFsBits[gyro_]));
         bus_->write_u8(sx::kFifoCtrl3, static_cast<std::uint8_t>((code << 4) | code));
+        rearm_fifo();
+    }
+
+    void rearm_fifo() {
         bus_->write_u8(sx::kFifoCtrl4, sx::kFifoModeBypass);
         pending_gyr_.reset();
         pending_acc_.reset();
+        pending_mag_.reset();
         if (fifo_) bus_->write_u8(sx::kFifoCtrl4, sx::kOdrTBatch12_5 | sx::kFifoModeContinuous);
     }
 
@@ -245,6 +279,12 @@ private:
         } else if (tag == sx::kTagTemp) {
             temp_c_ = le_i16(p + 1) / sx::kTempLsbPerC + sx::kTempOffsetC;
             return;
+        } else if (shub_ && tag == sx::kTagShubSlave0) {
+            pending_mag_ = shub_->take_word(p + 1);  // goes on the next sample, as temperature
+            return;
+        } else if (shub_ && tag == sx::kTagShubNack) {
+            shub_->count_nack();
+            return;
         } else {
             ++other_tags_;
             return;
@@ -258,6 +298,11 @@ private:
             s.temp_c = *temp_c_;
             s.valid |= kHasTemp;
             temp_c_.reset();
+        }
+        if (pending_mag_) {
+            s.mag = *pending_mag_;
+            s.valid |= kHasMag;
+            pending_mag_.reset();
         }
         pending_gyr_.reset();
         pending_acc_.reset();
@@ -286,12 +331,15 @@ private:
     bool spi_ = false;
     const SxVariant* var_;
     CompanionMag mag_;
+    sx::ShubSleep sleep_;
+    std::optional<sx::ShubMag> shub_;
+    bool shub_pullup_ = false;
     bool fifo_ = true;
     bool probed_ = false;
     bool mismatch_ = false;
     std::size_t odr_ = kDefOdr, accel_ = kDefAccel, gyro_ = kDefGyro;
     std::vector<std::uint8_t> buf_;
-    std::optional<Vec3d> pending_gyr_, pending_acc_;
+    std::optional<Vec3d> pending_gyr_, pending_acc_, pending_mag_;
     std::optional<double> temp_c_;
     std::vector<std::string> warnings_;
     std::uint64_t fifo_overflows_ = 0, unpaired_ = 0, other_tags_ = 0, not_ready_ = 0;
@@ -300,13 +348,20 @@ private:
 }  // namespace
 
 std::unique_ptr<ChipDriver> make_lsm6dso(ChipArgs args) {
-    return std::make_unique<Lsm6dsx>(std::move(args), kSxVariants[0]);
+    return std::make_unique<Lsm6dsx>(std::move(args), kSxVariants[0], nullptr);
 }
 std::unique_ptr<ChipDriver> make_lsm6dsox(ChipArgs args) {
-    return std::make_unique<Lsm6dsx>(std::move(args), kSxVariants[1]);
+    return std::make_unique<Lsm6dsx>(std::move(args), kSxVariants[1], nullptr);
 }
 std::unique_ptr<ChipDriver> make_ism330dhcx(ChipArgs args) {
-    return std::make_unique<Lsm6dsx>(std::move(args), kSxVariants[2]);
+    return std::make_unique<Lsm6dsx>(std::move(args), kSxVariants[2], nullptr);
+}
+std::unique_ptr<ChipDriver> make_lsm6dsx(ChipArgs args, const std::string& variant,
+                                         std::function<void(std::chrono::microseconds)> sleep) {
+    for (const auto& v : kSxVariants)
+        if (variant == v.name)
+            return std::make_unique<Lsm6dsx>(std::move(args), v, std::move(sleep));
+    throw DeviceError("unknown LSM6DSO-family variant '" + variant + "'");
 }
 
 }  // namespace imud::chips

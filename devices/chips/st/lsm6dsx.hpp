@@ -16,12 +16,19 @@
 // temperature goes on the next sample, other tags are skipped ("fifo_other_tags").
 // fifo=0: STATUS_REG; with GDA one 14-byte burst OUT_TEMP_L .. OUTZ_H_A.
 //
-// URI keys: fifo (0/1), mag (none or a mag_table() row on the same I2C bus: LIS3MDL, LIS2MDL,
-// MMC5983MA boards), and the controls odr, accel_range, gyro_range as initial values.
+// URI keys: fifo (0/1), mag (none or a mag_table() row: LIS3MDL, LIS2MDL, MMC5983MA boards),
+// mag_bus (host: the magnetometer is on the same I2C bus; shub: on the chip's own aux pins,
+// reached through its sensor hub, lsm6dsx_shub.hpp: lis2mdl, lis3mdl, lis3mdl_1c), shub_pullup
+// (0/1: the hub's internal pull-ups on SDx/SCx, SHUB_PU_EN; only with mag_bus=shub), and the
+// controls odr, accel_range, gyro_range as initial values. With the hub, sensor-hub words
+// (tag 0x0e) in the FIFO put the field on the next sample; fifo=0 polls SENSOR_HUB_1..6.
 #pragma once
 
+#include <chrono>
 #include <cstdint>
+#include <functional>
 #include <memory>
+#include <string>
 
 #include "devices/chips/chip_driver.hpp"
 
@@ -35,5 +42,9 @@ inline constexpr bus::BusQuirks kLsm6dsxSpiQuirks{0x80, 0x00};
 std::unique_ptr<ChipDriver> make_lsm6dso(ChipArgs args);
 std::unique_ptr<ChipDriver> make_lsm6dsox(ChipArgs args);
 std::unique_ptr<ChipDriver> make_ism330dhcx(ChipArgs args);
+/// `variant` ("lsm6dso", "lsm6dsox", "ism330dhcx") with the sensor hub's waits given by
+/// `sleep` (tests run the register model in it); nullptr sleeps for real.
+std::unique_ptr<ChipDriver> make_lsm6dsx(ChipArgs args, const std::string& variant,
+                                         std::function<void(std::chrono::microseconds)> sleep);
 
 }  // namespace imud::chips

@@ -80,6 +80,45 @@ inline constexpr std::uint8_t kTagTimestamp = 0x04;
 inline constexpr std::uint8_t kTagCfgChange = 0x05;
 inline constexpr int kTagShift = 3;
 
+// --- Sensor hub (the chip's I2C master on SDx/SCx; DS13083 / DS12140 §9, AN5272) ---
+/// FUNC_CFG_ACCESS values: SHUB_REG_ACCESS (bit 6) selects the sensor-hub page, 0 the user page.
+inline constexpr std::uint8_t kPageUser = 0x00;
+inline constexpr std::uint8_t kPageShub = 0x40;
+inline constexpr std::uint8_t kPageEmbedded = 0x80;
+/// STATUS_MASTER_MAINPAGE: STATUS_MASTER mirrored in the user page.
+inline constexpr std::uint8_t kStatusMasterMainpage = 0x39;
+/// Sensor-hub page registers.
+inline constexpr std::uint8_t kSensorHub1 = 0x02;  ///< SENSOR_HUB_1 .. _18 (0x13)
+inline constexpr std::size_t kSensorHubRegs = 18;
+inline constexpr std::uint8_t kMasterConfig = 0x14;
+inline constexpr std::uint8_t kSlv0Add = 0x15;  ///< SLAVE0[7:1], RW_0 bit 0 (1 = read)
+inline constexpr std::uint8_t kSlv0Subadd = 0x16;
+inline constexpr std::uint8_t kSlv0Config =
+    0x17;                                       ///< SHUB_ODR[7:6] BATCH_EXT_SENS_0_EN b3 NUMOP[2:0]
+inline constexpr std::uint8_t kSlv1Add = 0x18;  ///< SLV1..3: ADD, SUBADD, CONFIG each 3 apart
+inline constexpr std::uint8_t kDatawriteSlv0 = 0x21;
+inline constexpr std::uint8_t kStatusMaster = 0x22;
+/// MASTER_CONFIG bits.
+inline constexpr std::uint8_t kMcRstMasterRegs = 0x80;
+inline constexpr std::uint8_t kMcWriteOnce = 0x40;
+inline constexpr std::uint8_t kMcStartConfig = 0x20;
+inline constexpr std::uint8_t kMcPassThrough = 0x10;
+inline constexpr std::uint8_t kMcShubPuEn = 0x08;
+inline constexpr std::uint8_t kMcMasterOn = 0x04;
+inline constexpr std::uint8_t kMcAuxSensOnMask = 0x03;  ///< external sensors − 1 (SLV0..SLV3)
+/// SLVx_CONFIG bits.
+inline constexpr std::uint8_t kSlvNumopMask = 0x07;
+inline constexpr std::uint8_t kSlvBatch = 0x08;
+inline constexpr int kShubOdrShift = 6;  ///< SHUB_ODR (SLV0_CONFIG only): 104, 52, 26, 12.5 Hz
+inline constexpr std::array<double, 4> kShubOdrHz = {104, 52, 26, 12.5};
+/// STATUS_MASTER bits.
+inline constexpr std::uint8_t kSmEndop = 0x01;
+inline constexpr std::uint8_t kSmSlave0Nack = 0x08;  ///< SLAVE1..3_NACK: bits 4..6
+inline constexpr std::uint8_t kSmWrOnceDone = 0x80;
+/// FIFO tags of the sensor hub: slave 0..3 data, and a NACK on a batched slave.
+inline constexpr std::uint8_t kTagShubSlave0 = 0x0e;
+inline constexpr std::uint8_t kTagShubNack = 0x19;
+
 inline constexpr double kTempLsbPerC = 256.0;
 inline constexpr double kTempOffsetC = 25.0;
 
