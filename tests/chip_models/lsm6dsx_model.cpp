@@ -42,8 +42,9 @@ void Lsm6dsxModel::reset() {
     fifo_.clear();
     out_valid_ = false;
     ovr_ = ovr_latched_ = false;
-    phase_s_ = g_phase_ = a_phase_ = t_phase_ = 0;
+    phase_s_ = g_phase_ = a_phase_ = t_phase_ = shub_phase_ = 0;
     tag_cnt_ = 0;
+    wr_once_done_ = false;
 }
 
 std::array<std::uint8_t, 128>& Lsm6dsxModel::page() {
@@ -116,6 +117,10 @@ void Lsm6dsxModel::write(std::uint8_t reg, std::uint8_t value) {
         return;
     }
     auto& p = page();
+    if (&p == &shub_) {
+        shub_write(reg, value);
+        return;
+    }
     if (&p != &user_) {
         p[reg] = value;
         return;
@@ -141,13 +146,18 @@ void Lsm6dsxModel::write(std::uint8_t reg, std::uint8_t value) {
 }
 
 void Lsm6dsxModel::push(std::uint8_t tag, const std::array<std::int16_t, 3>& v) {
+    Word w{};
+    w[0] = tag;
+    for (std::size_t i = 0; i < 3; ++i) sx_put(&w[1 + 2 * i], v[i]);
+    push_word(w);
+}
+
+void Lsm6dsxModel::push_word(Word w) {
     const std::uint8_t mode = user_[sx::kFifoCtrl4] & sx::kFifoModeMask;
     if (mode == sx::kFifoModeBypass) return;
-    Word w{};
-    auto t = static_cast<std::uint8_t>((tag << sx::kTagShift) | (tag_cnt_ << 1));
+    auto t = static_cast<std::uint8_t>((w[0] << sx::kTagShift) | (tag_cnt_ << 1));
     if (std::popcount(t) % 2) t |= 1;  // TAG_PARITY: the byte's parity comes out even
     w[0] = t;
-    for (std::size_t i = 0; i < 3; ++i) sx_put(&w[1 + 2 * i], v[i]);
     if (fifo_.size() >= sx::kFifoWords) {
         ++words_lost;
         if (mode == sx::kFifoModeFifo) return;  // FIFO mode: stops when full
@@ -190,10 +200,17 @@ void Lsm6dsxModel::sample(const Vec3d& gyr, const Vec3d& acc, double temp_c) {
         return true;
     };
     const bool bg = due(g_phase_, bdr_g), ba = due(a_phase_, bdr_a), bt = due(t_phase_, bdr_t);
-    if (!bg && !ba && !bt) return;
+    // The hub is triggered by the accelerometer's data-ready, at most at SHUB_ODR.
+    std::vector<Word> hub;
+    const double shub_hz = sx::kShubOdrHz[(shub_[sx::kSlv0Config] >> sx::kShubOdrShift) & 3];
+    if ((shub_[sx::kMasterConfig] & sx::kMcMasterOn) && odr_a > 0 &&
+        due(shub_phase_, std::min(shub_hz, odr_a)))
+        hub = shub_cycle();
+    if (!bg && !ba && !bt && hub.empty()) return;
     if (bg) push(sx::kTagGyro, g);
     if (ba) push(sx::kTagAccel, a);
     if (bt) push(sx::kTagTemp, {t, 0, 0});
+    for (const auto& w : hub) push_word(w);
     tag_cnt_ = static_cast<std::uint8_t>((tag_cnt_ + 1) & 3);
     ++slots;
 }
@@ -208,6 +225,7 @@ void Lsm6dsxModel::advance(double dt_s, const Vec3d& gyr, const Vec3d& acc, doub
     phase_s_ += dt_s;
     while (phase_s_ + kSxEps >= period) {
         phase_s_ -= period;
+        for (const auto& [addr, chip] : aux_) chip->advance(period, aux_field_ut);
         sample(gyr, acc, temp_c);
     }
 }

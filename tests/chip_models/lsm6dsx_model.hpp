@@ -14,16 +14,28 @@
 // (WTM[8:0]), FIFO_OVR_IA, FIFO_FULL_IA, FIFO_OVR_LATCHED (cleared by reading FIFO_STATUS2);
 // reading FIFO_DATA_OUT_Z_H (0x7e) pops the word and the address wraps to the tag (0x78).
 // Within a time slot the gyro word is written before the accelerometer word.
+// The sensor hub (lsm6dsx_model_shub.cpp): slaves (AuxChipModels, e.g. st_mag_models) attached
+// to the aux bus at their addresses; with MASTER_ON, one cycle per accelerometer sample at
+// min(SHUB_ODR, ODR_XL): SLV0..SLV(AUX_SENS_ON) reads of NUMOP bytes (the slave's own address
+// increment) into SENSOR_HUB_1.. one after another, batched as tag 0x0e + n words (after the
+// accelerometer word of the slot) with BATCH_EXT_SENS_n_EN; SLV0 writes of DATAWRITE_SLV0, every
+// cycle or once with WRITE_ONCE (WR_ONCE_DONE); SLAVEn_NACK when nothing is attached at the
+// address (a batched slave then writes a tag 0x19 word); SENS_HUB_ENDOP at the end of a cycle;
+// STATUS_MASTER mirrored at STATUS_MASTER_MAINPAGE; RST_MASTER_REGS clears the master registers.
 // Not modelled: compressed words, timestamp and CFG-change words (DEC_TS_BATCH, ODRCHG_EN),
 // the trigger modes (continuous-to-FIFO etc. behave as continuous), interrupts, filters,
-// self-test, the sensor hub's I2C master, embedded functions.
+// self-test, the hub's pass-through, START_CONFIG (external trigger) and pull-ups, embedded
+// functions.
 #pragma once
 
 #include <array>
 #include <cstdint>
 #include <deque>
+#include <map>
+#include <vector>
 
 #include "devices/sample.hpp"
+#include "tests/chip_models/invensense_model_util.hpp"
 #include "tests/chip_models/register_model.hpp"
 
 namespace imud::models {
@@ -41,6 +53,18 @@ public:
     void advance(double dt_s, const Vec3d& gyr_rad_s, const Vec3d& acc_m_s2, double temp_c);
 
     std::uint8_t peek(std::uint8_t reg) const { return user_[reg & 0x7f]; }
+    std::uint8_t peek_shub(std::uint8_t reg) const { return shub_[reg & 0x7f]; }
+    /// Wires `chip` to the sensor hub's aux bus (SDx/SCx) at the 7-bit `address` (not owned);
+    /// nullptr takes it off again.
+    void attach_aux(std::uint8_t address, AuxChipModel* chip) {
+        if (chip)
+            aux_[address & 0x7f] = chip;
+        else
+            aux_.erase(address & 0x7f);
+    }
+    /// The field the aux chips measure as advance() runs [µT, their own axes].
+    Vec3d aux_field_ut{};
+    std::uint64_t shub_cycles = 0;
     std::size_t fifo_words() const { return fifo_.size(); }
     double gyro_lsb() const;   ///< [rad/s]
     double accel_lsb() const;  ///< [m/s²]
@@ -54,7 +78,12 @@ private:
     std::array<std::uint8_t, 128>& page();
     double rate() const;
     void push(std::uint8_t tag, const std::array<std::int16_t, 3>& v);
+    void push_word(Word w);
     void sample(const Vec3d& gyr, const Vec3d& acc, double temp_c);
+    void shub_write(std::uint8_t reg, std::uint8_t value);
+    /// One master cycle; returns the words it batches (tag byte without TAG_CNT / parity).
+    std::vector<Word> shub_cycle();
+    AuxChipModel* aux_at(std::uint8_t address) const;
 
     std::array<std::uint8_t, 128> user_{}, embedded_{}, shub_{};
     std::deque<Word> fifo_;
@@ -64,6 +93,9 @@ private:
     double phase_s_ = 0;
     double g_phase_ = 0, a_phase_ = 0, t_phase_ = 0;  // batch accumulators [s]
     std::uint8_t tag_cnt_ = 0;
+    std::map<std::uint8_t, AuxChipModel*> aux_;
+    double shub_phase_ = 0;
+    bool wr_once_done_ = false;
 };
 
 }  // namespace imud::models
