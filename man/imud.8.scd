@@ -385,7 +385,14 @@ imud then does not start. The presets and the frame are in *imud.conf*(5).
 	(MPU-6050 on a GY-87 board: *qmc5883l*, *hmc5883l* or *none*, reached
 	through the I2C bypass; ICM-42688-P and the LSM6DSO family: a
 	magnetometer on the same bus, *lis3mdl* (0x1e), *lis3mdl_1c*, *lis2mdl*,
-	*mmc5983ma*, or any of the above), *ag_addr*, *mag_addr* (LSM9DS1),
+	*mmc5983ma*, or any of the above), *mag_bus* (LSM6DSO family: *host*, the
+	default, for a magnetometer on the host's bus; *shub* for one wired to the
+	chip's own SDx/SCx pins, reached through its sensor hub: *lis2mdl*,
+	*lis3mdl*, *lis3mdl_1c* only; it works on SPI too, runs only while the
+	accelerometer does, and a magnetometer that does not answer there is a
+	probe error), *shub_pullup* (1: the hub's internal pull-ups on SDx/SCx,
+	for boards without their own; only with *mag_bus=shub*), *ag_addr*,
+	*mag_addr* (LSM9DS1),
 	*self_test* (ICM-42688-P/ICM-42605: 1 runs the chip's self-test at the
 	probe; keep the board still; a failure is an error). The chip is
 	identified by WHO_AM_I (a wrong chip is an error naming what was found),

@@ -85,7 +85,7 @@ TEST(StLsm6dsxShub, ConfiguresTheLis2mdlAsItsOwnDriverDoes) {
     EXPECT_EQ(rig.chip.peek_shub(0x14), 0x04);  // MASTER_ON, no pull-ups
     EXPECT_EQ(rig.chip.peek(0x01), 0x00);       // the user page again
     EXPECT_EQ(rig.chip.fifo_words(), 0u);       // the probe's words were dropped
-    EXPECT_LT(rig.slept_s, 1.0);                // ~20 one-shots at two 104 Hz periods each
+    EXPECT_LT(rig.slept_s, 1.0);                // 6 one-shots of ~3 periods at 104 Hz
 }
 
 TEST(StLsm6dsxShub, FifoSamplesCarryTheFieldWithinHalfAnLsb) {
