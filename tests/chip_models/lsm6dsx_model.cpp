@@ -170,10 +170,20 @@ void Lsm6dsxModel::push_word(Word w) {
 void Lsm6dsxModel::sample(const Vec3d& gyr, const Vec3d& acc, double temp_c) {
     const double odr_g = sx::odr_code_hz(user_[sx::kCtrl2G] >> 4);
     const double odr_a = sx::odr_code_hz(user_[sx::kCtrl1Xl] >> 4);
+    // The self-test force, on every axis (CTRL5_C ST_XL[1:0], ST_G[3:2]).
+    const std::uint8_t st = user_[sx::kCtrl5C];
+    const double st_a = ((st & 3) == 1   ? 1
+                         : (st & 3) == 2 ? -1
+                                         : 0) *
+                        st_accel_mg * 1e-3 * kStandardGravity;
+    const double st_g = (((st >> 2) & 3) == 1   ? 1
+                         : ((st >> 2) & 3) == 3 ? -1
+                                                : 0) *
+                        st_gyro_dps * std::numbers::pi / 180.0;
     std::array<std::int16_t, 3> g{}, a{};
     for (std::size_t i = 0; i < 3; ++i) {
-        g[i] = sx_quantise(gyr[i], gyro_lsb());
-        a[i] = sx_quantise(acc[i], accel_lsb());
+        g[i] = sx_quantise(gyr[i] + st_g, gyro_lsb());
+        a[i] = sx_quantise(acc[i] + st_a, accel_lsb());
     }
     const std::int16_t t = sx_quantise(temp_c - sx::kTempOffsetC, 1.0 / sx::kTempLsbPerC);
     sx_put(&user_[sx::kOutTempL], t);

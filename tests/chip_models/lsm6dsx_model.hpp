@@ -13,7 +13,9 @@
 // full) and continuous mode (the oldest word gives way); FIFO_STATUS1/2 DIFF_FIFO, WTM_IA
 // (WTM[8:0]), FIFO_OVR_IA, FIFO_FULL_IA, FIFO_OVR_LATCHED (cleared by reading FIFO_STATUS2);
 // reading FIFO_DATA_OUT_Z_H (0x7e) pops the word and the address wraps to the tag (0x78).
-// Within a time slot the gyro word is written before the accelerometer word.
+// Within a time slot the gyro word is written before the accelerometer word. Self-test:
+// CTRL5_C ST_XL (01 positive, 10 negative) and ST_G (01 positive, 11 negative) add st_accel_mg /
+// st_gyro_dps (public, so a test can make it fail) to every axis.
 // The sensor hub (lsm6dsx_model_shub.cpp): slaves (AuxChipModels, e.g. st_mag_models) attached
 // to the aux bus at their addresses; with MASTER_ON, one cycle per accelerometer sample at
 // min(SHUB_ODR, ODR_XL): SLV0..SLV(AUX_SENS_ON) reads of NUMOP bytes (the slave's own address
@@ -24,7 +26,7 @@
 // STATUS_MASTER mirrored at STATUS_MASTER_MAINPAGE; RST_MASTER_REGS clears the master registers.
 // Not modelled: compressed words, timestamp and CFG-change words (DEC_TS_BATCH, ODRCHG_EN),
 // the trigger modes (continuous-to-FIFO etc. behave as continuous), interrupts, filters,
-// self-test, the hub's pass-through, START_CONFIG (external trigger) and pull-ups, embedded
+// the hub's pass-through, START_CONFIG (external trigger) and pull-ups, embedded
 // functions.
 #pragma once
 
@@ -65,6 +67,10 @@ public:
     /// The field the aux chips measure as advance() runs [µT, their own axes].
     Vec3d aux_field_ut{};
     std::uint64_t shub_cycles = 0;
+    /// The self-test force's output change per axis (CTRL5_C ST_XL / ST_G, positive; the
+    /// negative modes give the opposite), added to what the sensor measures.
+    double st_accel_mg = 400;
+    double st_gyro_dps = 300;
     std::size_t fifo_words() const { return fifo_.size(); }
     double gyro_lsb() const;   ///< [rad/s]
     double accel_lsb() const;  ///< [m/s²]

@@ -12,14 +12,16 @@
 #include "devices/byte_order.hpp"
 #include "devices/chips/companion_mag.hpp"
 #include "devices/chips/st/lsm6dsx_regs.hpp"
+#include "devices/chips/st/lsm6dsx_selftest.hpp"
 #include "devices/chips/st/lsm6dsx_shub.hpp"
 #include "devices/format_number.hpp"
 #include "devices/units.hpp"
 
 namespace imud::chips {
 
-const char* const kLsm6dsxOptionKeys[] = {"fifo", "mag",         "mag_bus",    "shub_pullup",
-                                          "odr",  "accel_range", "gyro_range", nullptr};
+const char* const kLsm6dsxOptionKeys[] = {"fifo",        "mag",       "mag_bus",
+                                          "shub_pullup", "odr",       "accel_range",
+                                          "gyro_range",  "self_test", nullptr};
 
 namespace {
 
@@ -56,6 +58,7 @@ public:
           mag_(v.name, host_mag(v.name, args.options)),
           sleep_(std::move(sleep)) {
         if (!bus_) throw DeviceError(std::string(v.name) + ": no register bus");
+        if (!sleep_) sleep_ = [](std::chrono::microseconds d) { std::this_thread::sleep_for(d); };
         for (const auto& [k, val] : args.options) apply_option(k, val);
         if (option(args.options, "mag_bus") == "shub")
             shub_.emplace(v.name, option(args.options, "mag"), shub_pullup_);
@@ -78,6 +81,12 @@ public:
         bus_->write_u8(sx::kCtrl3C, sx::kCtrl3Bdu | sx::kCtrl3IfInc);
         if (spi_) bus_->write_u8(sx::kCtrl4C, sx::kCtrl4I2cDisable);
         bus_->write_u8(sx::kCtrl9Xl, sx::kCtrl9Reset | sx::kCtrl9Bit1);
+        if (self_test_) {
+            const std::string why = sx::run_self_test(*bus_, sleep_);
+            self_test_result_ = why.empty() ? 1 : 2;
+            if (!why.empty())
+                throw DeviceError(bus_->name() + ": " + model() + ": self-test failed:" + why);
+        }
         bus_->write_u8(sx::kInt1Ctrl, sx::kInt1DrdyG);
         apply();
         mag_.open(open_aux_, spi_, bus_->name());
@@ -151,6 +160,7 @@ public:
                                                   {"fifo_other_tags", other_tags_},
                                                   {"not_ready", not_ready_},
                                                   {"whoami_mismatch", mismatch_ ? 1u : 0u}};
+        if (self_test_) s["self_test"] = self_test_result_;
         mag_.add_stats(s);
         if (shub_) shub_->add_stats(s);
         return s;
@@ -186,6 +196,11 @@ private:
                 throw DeviceError(model() + " option 'fifo': expected 0 or 1, got '" + value + "'");
         } else if (key == "odr" || key == "accel_range" || key == "gyro_range") {
             set_control(key, value);
+        } else if (key == "self_test") {
+            if (value != "0" && value != "1")
+                throw DeviceError(model() + " option 'self_test': expected 0 or 1, got '" + value +
+                                  "'");
+            self_test_ = value == "1";
         } else if (key == "shub_pullup") {
             if (value != "0" && value != "1")
                 throw DeviceError(model() + " option 'shub_pullup': expected 0 or 1, got '" +
@@ -334,6 +349,8 @@ private:
     sx::ShubSleep sleep_;
     std::optional<sx::ShubMag> shub_;
     bool shub_pullup_ = false;
+    bool self_test_ = false;
+    std::uint64_t self_test_result_ = 0;  // 1 passed, 2 failed
     bool fifo_ = true;
     bool probed_ = false;
     bool mismatch_ = false;
