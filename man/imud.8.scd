@@ -393,8 +393,9 @@ imud then does not start. The presets and the frame are in *imud.conf*(5).
 	probe error), *shub_pullup* (1: the hub's internal pull-ups on SDx/SCx,
 	for boards without their own; only with *mag_bus=shub*), *ag_addr*,
 	*mag_addr* (LSM9DS1),
-	*self_test* (ICM-42688-P/ICM-42605: 1 runs the chip's self-test at the
-	probe; keep the board still; a failure is an error). The chip is
+	*self_test* (ICM-42688-P/ICM-42605 and the LSM6DSO family: 1 runs the
+	chip's self-test at the probe; keep the board still; a failure is an
+	error). The chip is
 	identified by WHO_AM_I (a wrong chip is an error naming what was found),
 	reset and configured; controls *odr*, *accel_range*, *gyro_range*, *dlpf*
 	(not on the LSM6DSO family; *mag_range*, *mag_odr* on the LSM9DS1; *aaf*,

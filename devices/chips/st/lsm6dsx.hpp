@@ -19,7 +19,8 @@
 // URI keys: fifo (0/1), mag (none or a mag_table() row: LIS3MDL, LIS2MDL, MMC5983MA boards),
 // mag_bus (host: the magnetometer is on the same I2C bus; shub: on the chip's own aux pins,
 // reached through its sensor hub, lsm6dsx_shub.hpp: lis2mdl, lis3mdl, lis3mdl_1c), shub_pullup
-// (0/1: the hub's internal pull-ups on SDx/SCx, SHUB_PU_EN; only with mag_bus=shub), and the
+// (0/1: the hub's internal pull-ups on SDx/SCx, SHUB_PU_EN; only with mag_bus=shub), self_test
+// (0/1: lsm6dsx_selftest.hpp at the probe, after CTRL9_XL; a failure is an error), and the
 // controls odr, accel_range, gyro_range as initial values. With the hub, sensor-hub words
 // (tag 0x0e) in the FIFO put the field on the next sample; fifo=0 polls SENSOR_HUB_1..6.
 #pragma once

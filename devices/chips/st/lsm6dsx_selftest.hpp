@@ -1,5 +1,5 @@
 // The LSM6DSO / LSM6DSOX / ISM330DHCX self-test (CTRL5_C ST_XL / ST_G), the procedure of ST's
-// LSM6DSO examples and application note: the accelerometer at 52 Hz ±4 g, then the gyroscope
+// LSM6DSO / LSM6DSOX self-test examples: the accelerometer at 52 Hz ±4 g, then the gyroscope
 // at 208 Hz ±2000 dps; after 100 ms one sample discarded and five averaged, with and without
 // the positive self-test force; |on − off| per axis within 50..1700 mg and 150..700 dps (the
 // limits in ST's LSM6DSO / LSM6DSOX self-test examples). Leaves both sensors off and CTRL5_C 0.
