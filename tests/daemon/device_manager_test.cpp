@@ -32,7 +32,7 @@ public:
             Sample s;
             s.device = ctx.slot;
             s.seq = static_cast<std::uint64_t>(i);
-            s.t_ns = 1'000'000'000 + i * 10'000'000;
+            s.t_ns = 1'000'000'000 + std::int64_t{i} * 10'000'000;
             s.acc = {0, 0, 9.81};
             s.valid = kHasAcc | kHasGyr;
             ctx.queue->push(s);

@@ -24,7 +24,7 @@ public:
             Sample s;
             s.device = ctx.slot;
             s.seq = static_cast<std::uint64_t>(i);
-            s.t_ns = 1'000'000'000 + i * 10'000'000;
+            s.t_ns = 1'000'000'000 + std::int64_t{i} * 10'000'000;
             s.acc = {0, 0, 9.80665};
             s.gyr = {1e-4, 2e-4, 3e-4};  // small: no tilt from an unlearned bias
             s.mag = {20, 0, -40};
