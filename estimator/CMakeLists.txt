@@ -14,6 +14,7 @@ add_library(imud_estimator STATIC
   hybrid.cpp
   mag_calibration.cpp
   metrics.cpp
+  allan.cpp
   geomag/decimal_year.cpp
   geomag/wmm.cpp
   geomag/wmm2025_coefficients.cpp
