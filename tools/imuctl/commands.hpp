@@ -35,6 +35,7 @@ void register_evaluate(CLI::App& app, GlobalOptions& g);
 void register_calibrate_mag(CLI::App& app, GlobalOptions& g);
 void register_paper_table(CLI::App& app, GlobalOptions& g);
 void register_declination(CLI::App& app, GlobalOptions& g);
+void register_allan(CLI::App& app, GlobalOptions& g);
 
 // Online commands (talk to imud over the socket).
 void register_devices(CLI::App& app, GlobalOptions& g);

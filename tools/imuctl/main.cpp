@@ -30,6 +30,7 @@ int run(int argc, char** argv) {
     imuctl::register_calibrate_mag(app, g);
     imuctl::register_paper_table(app, g);
     imuctl::register_declination(app, g);
+    imuctl::register_allan(app, g);
 
     try {
         app.parse(argc, argv);
