@@ -32,6 +32,7 @@ gtest_discover_tests(offline_tests
 # CLI tests: the real imuctl binary on generated files and the recorded trials.
 if(TARGET imuctl AND TARGET imud_estimator)
   add_executable(offline_cli_tests imuctl_offline_test.cpp imuctl_declination_test.cpp
+                                 imuctl_allan_test.cpp
                                  ${offline_log_csv_src})
   target_include_directories(offline_cli_tests PRIVATE ${PROJECT_SOURCE_DIR})
   target_link_libraries(offline_cli_tests PRIVATE imud_estimator nlohmann_json::nlohmann_json
@@ -42,6 +43,7 @@ if(TARGET imuctl AND TARGET imud_estimator)
   target_compile_definitions(offline_cli_tests PRIVATE
     IMUCTL_PATH="$<TARGET_FILE:imuctl>"
     IMUD_PAPER_PLOTS_PATH="${PROJECT_SOURCE_DIR}/tools/paper_plots.py"
+    IMUD_ALLAN_PLOT_PATH="${PROJECT_SOURCE_DIR}/tools/allan_plot.py"
     IMUD_DATA_DIR_DEFAULT="${IMUD_DATA_DIR}")
   add_dependencies(offline_cli_tests imuctl)
   # The plot test runs tools/paper_plots.py from the source tree (IMUD_PAPER_PLOTS_PATH), so
