@@ -18,9 +18,10 @@ imuctl - query and control the IMU daemon imud; process IMU logs offline
 *get*, *set*, *bias*, *status*, *record*, *add*, *remove*, *hotplug*) talk to the daemon
 over its Unix socket with the protocol of *imud-protocol*(7). Its offline
 commands (*process*, *evaluate*, *cut*, *calibrate-mag*, *paper-table*,
-*declination*) need no daemon: they run the same estimator over a recorded
+*declination*, *allan*) need no daemon: they run the same estimator over a recorded
 log, score it against a BROAD trial's optical ground truth, fit a
-magnetometer calibration, or give the magnetic declination for true heading.
+magnetometer calibration, give the magnetic declination for true heading, or
+measure a still sensor's noise (Allan deviation).
 
 The commands that change the daemon (*set*, *add*, *remove*) are
 _privileged_: the daemon accepts them only from root, its own user and the
@@ -383,6 +384,53 @@ sample ranges). With *--json* the table is printed as JSON.
 
 *-m*, *--method* _METHOD_, *-p*, *--param* _NAME_=_VALUE_
 	Estimator parameters shared by the four methods, as for *process*.
+
+## imuctl allan
+
+*imuctl allan* [*--axis* *x*|*y*|*z*|*all*] [*--sensor* *gyro*|*acc*] [*--from* _S_] [*--to* _S_]
+\[*--csv* _OUT_] [*--plot* _PNG_] [*--plot-script* _PATH_] [*--json*] _LOG_
+
+The overlapping Allan deviation (IEEE Std 952 Annex C) of a log of a still
+sensor, per axis, and the noise terms read off its log-log curve: angle random
+walk *N* (the slope -1/2 line at tau = 1 s), bias instability *B* (the curve's
+minimum / 0.664, with the tau of the minimum; printed as *<* _B_ when the curve
+still falls at the longest tau, an upper bound) and rate random walk *K* (the
+slope +1/2 line at tau = 3 s; *-* when the curve shows no such slope). One
+line per axis, in datasheet units (gyro: deg/sqrt(h), deg/h, deg/h/sqrt(h);
+accelerometer: m/s/sqrt(h), ug, m/s/h/sqrt(h)) and in SI (rad/s/sqrt(Hz),
+rad/s, rad/s/sqrt(s)). Tau runs from one sample to a ninth of the log; N needs
+seconds of still data, B and K minutes to hours. _LOG_ is any log *process*
+reads. The sample interval is the median of the time stamps; a log of fewer
+than 256 samples, with a gap longer than 5 intervals, or with more than 5 % of
+its intervals off the median by more than 25 % is refused (exit 3), as is a
+row without the chosen sensor.
+
+*--axis* _A_
+	*x*, *y*, *z* or *all* (default).
+
+*--sensor* _S_
+	*gyro* (default) or *acc*.
+
+*--from* _S_, *--to* _S_
+	Use only the rows whose *t_s* is at least / at most _S_ seconds (a still
+	segment; *t_s* as written in the log).
+
+*--csv* _OUT_
+	Write the curve: *tau_s*, then one column per axis, e.g. *adev_x_deg_s*
+	(gyro, deg/s) or *adev_x_m_s2* (accelerometer, m/s^2).
+
+*--plot* _PNG_
+	Draw the curve as a log-log PNG with *tools/allan_plot.py* (/usr/bin/python3
+	and matplotlib).
+
+*--plot-script* _PATH_
+	Where *allan_plot.py* is (default: *$IMUD_ALLAN_PLOT*, then *tools/* of the
+	source tree the binary was built in, then *share/imud/*).
+
+*--json*
+	Print JSON (*samples*, *dt_s*, per axis *n*, *n_si*, *b*, *b_si*,
+	*b_tau_s*, *b_upper_bound*, *k*, *k_si*; null where not found), as the
+	global *--json* does.
 
 ## imuctl declination
 
