@@ -1,6 +1,7 @@
 #include "estimator/allan.hpp"
 
 #include <algorithm>
+#include <numbers>
 #include <numeric>
 
 namespace imud::est {
@@ -113,7 +114,7 @@ AllanNoise allan_noise_terms(const std::vector<AllanPoint>& curve, const AllanPa
         std::min_element(curve.begin(), curve.end(),
                          [](const AllanPoint& a, const AllanPoint& b) { return a.adev < b.adev; });
     // 0.664 = √(2 ln 2 / π): the flat floor of flicker (bias instability) noise is 0.664·B.
-    r.bias_instability = min->adev / std::sqrt(2 * std::log(2.0) / M_PI);
+    r.bias_instability = min->adev / std::sqrt(2 * std::log(2.0) / std::numbers::pi);
     r.bias_tau_s = min->tau_s;
     r.bias_is_upper_bound = (min + 1 == curve.end());
     return r;

@@ -9,6 +9,7 @@
 #include <iomanip>
 #include <iostream>
 #include <memory>
+#include <numbers>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -39,7 +40,7 @@ struct AllanUnits {
     const char *n_label, *b_label, *k_label;
 };
 
-constexpr double kR2D = 180.0 / M_PI;
+constexpr double kR2D = 180.0 / std::numbers::pi;
 constexpr double kG0 = 9.80665;
 const AllanUnits kGyroUnits{
     "deg_s",   kR2D,        "deg/s",          "rad/s/sqrt(Hz)", "rad/s", "rad/s/sqrt(s)",
