@@ -35,7 +35,7 @@ WallClock::Source WallClock::system_source() {
 
 WallClock::WallClock(Source source) : src_(std::move(source)) {}
 
-std::int64_t WallClock::read_offset(std::int64_t& at_mono_ns) const {
+std::int64_t WallClock::read_offset(std::int64_t& at_mono_ns, std::int64_t& width_ns) const {
     std::int64_t best_width = std::numeric_limits<std::int64_t>::max(), offset = 0;
     for (int i = 0; i < kMaxTries && best_width > kGoodBracketNs; ++i) {
         const std::int64_t m1 = src_.monotonic_ns();
@@ -46,12 +46,13 @@ std::int64_t WallClock::read_offset(std::int64_t& at_mono_ns) const {
         at_mono_ns = m1 + best_width / 2;  // the realtime read happened about then
         offset = real - at_mono_ns;
     }
+    width_ns = best_width;
     return offset;
 }
 
 void WallClock::refresh() {
-    std::int64_t mono = 0;
-    const std::int64_t offset = read_offset(mono);
+    std::int64_t mono = 0, width = 0;
+    const std::int64_t offset = read_offset(mono, width);
     tai_offset_s_ = src_.tai_offset_s ? src_.tai_offset_s() : 0;
     if (spans_.empty()) {
         spans_.push_back({std::numeric_limits<std::int64_t>::min(), offset});
@@ -61,8 +62,11 @@ void WallClock::refresh() {
         if (spans_.size() == kHistory) spans_.erase(spans_.begin());
         spans_.push_back({from, offset});
         ++steps_;
-    } else {
-        spans_.back().offset_ns = offset;  // a slew: follow it
+    } else if (std::llabs(offset - spans_.back().offset_ns) > width / 2) {
+        // A slew: follow it. A change within this read's own uncertainty (half its bracket)
+        // is the read's noise, and following it would make the times of consecutive samples
+        // jitter against their t_ns.
+        spans_.back().offset_ns = offset;
     }
     last_read_mono_ns_ = mono;
 }

@@ -52,7 +52,8 @@ private:
         std::int64_t offset_ns;     // realtime − monotonic
     };
     // One bracketed read (mono, real, mono): the offset, and the monotonic instant it is of.
-    std::int64_t read_offset(std::int64_t& at_mono_ns) const;
+    // Also its width (the uncertainty of the midpoint is half of it).
+    std::int64_t read_offset(std::int64_t& at_mono_ns, std::int64_t& width_ns) const;
 
     Source src_;
     std::vector<Span> spans_;  // oldest first; a step appends one

@@ -72,7 +72,10 @@ class WallClockTimeTest(DaemonTest):
         for a, b in zip(raw, raw[1:]):
             self.assertGreater(b["t_ns"], a["t_ns"])
             dt, dtime = b["t_ns"] - a["t_ns"], iso_ns(b["time"]) - iso_ns(a["time"])
-            self.assertLess(abs(dtime - dt), 2000, (a, b))  # the two truncations
+            # The two truncations to µs (< 2 µs), plus the offset's own read uncertainty when a
+            # new read lands between them (half a bracket, at most 10 µs) and an NTP slew
+            # (0.5 ms/s) over dt.
+            self.assertLess(abs(dtime - dt), 2000 + 10_000 + dt // 2000, (a, b))
         span = raw[-1]["t_ns"] - raw[0]["t_ns"]
         self.assertLess(abs(iso_ns(raw[-1]["time"]) - iso_ns(raw[0]["time"]) - span), 600_000)
 

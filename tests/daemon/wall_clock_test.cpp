@@ -39,6 +39,25 @@ TEST(WallClock, UnknownUntilTheFirstRead) {
     EXPECT_EQ(c.realtime_ns(f.mono - 3600 * kS), f.mono - 3600 * kS + f.offset);  // older too
 }
 
+TEST(WallClock, AChangeWithinAReadsOwnUncertaintyIsNotFollowed) {
+    FakeClocks f;
+    WallClock c(f.source());
+    c.refresh();  // exact: a bracket of width 0
+    const std::int64_t exact = f.offset;
+    f.mono += 100 * kMs;
+    f.offset += 3'000;  // 3 µs of slew...
+    // ...seen through a bracket 20 µs wide (a preempted read; wide, but not so wide that the
+    // clock reads again):
+    f.glitches.push_back(f.mono - 10'000);
+    f.glitches.push_back(f.mono + 10'000);
+    c.refresh();
+    EXPECT_EQ(c.realtime_ns(f.mono), f.mono + exact);  // within ±10 µs: the read's noise
+    f.mono += 100 * kMs;
+    c.refresh();  // a precise read sees the same 3 µs: followed
+    EXPECT_EQ(c.realtime_ns(f.mono), f.mono + exact + 3'000);
+    EXPECT_EQ(c.steps(), 0u);
+}
+
 TEST(WallClock, AStepMapsTheSamplesAfterItAndLeavesThoseBefore) {
     FakeClocks f;
     WallClock c(f.source());
