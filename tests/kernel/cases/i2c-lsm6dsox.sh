@@ -7,24 +7,7 @@
 #@ modules: i2c-dev i2c-stub gpio-sim
 #@ binaries: imud imuctl kt-imu-i2c kt-check
 #@ timeout: 90
-kt_load i2c-dev
-kt_load_fresh i2c-stub chip_addr=0x6a
-kt_load gpio-sim
-kt_gpio_sim drdy 4
-bus=$(kt_i2c_stub_bus) || kt_fail "i2c-stub made no /dev/i2c-N"
-kt_log "i2c-stub on /dev/i2c-$bus, data-ready on $KT_GPIO_CHIP line 0"
-
-kt_bg player.log kt-imu-i2c --chip lsm6dsox --bus "/dev/i2c-$bus" \
-    --pull "$KT_GPIO_LINES/sim_gpio0/pull" --truth truth.csv --period-ms 50 --ready player.ready
-kt_wait 10 -e player.ready || { cat player.log; kt_fail "player did not start: $(tail -n1 player.log)"; }
-grep -q 'SMBus-only' player.log || kt_fail "the adapter is not SMBus-only: $(head -n1 player.log)"
-imuctl devices --scan --i2c "/dev/i2c-$bus" > scan.txt || kt_fail "imuctl devices --scan --i2c failed: $(tail -n1 scan.txt)"
-grep -q "^0x6a *lsm6dsox " scan.txt || kt_fail "the scan did not find lsm6dsox at 0x6a: $(cat scan.txt)"
-
+kt_played_i2c_chip lsm6dsox 0x6a 50
 kt_start_imud "i2c:/dev/i2c-$bus?chip=lsm6dsox&addr=0x6a&fifo=0&odr=104&drdy=$KT_GPIO_CHIP:0"
 kt_wait_running 20
-kt_record 40 rec.csv
-imuctl -s "$KT_SOCK" -j devices > devices.json
-cat player.log devices.json
-kt_check rec.csv "" --min 40 --by time
-grep -q '"bus_errors":0' devices.json || kt_fail "imud counted bus errors: $(grep -o '"stats":{[^}]*}' devices.json)"
+kt_check_played --min 40 --by time

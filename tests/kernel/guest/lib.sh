@@ -106,6 +106,34 @@ kt_gpio_sim() {
     [ -e "/dev/$KT_GPIO_CHIP" ] || kt_fail "gpio-sim made no /dev/$KT_GPIO_CHIP"
 }
 
+# kt_played_i2c_chip CHIP ADDR PERIOD_MS: i2c-stub holding only ADDR, a gpio-sim data-ready
+# line, and kt-imu-i2c playing CHIP there every PERIOD_MS; checks the adapter is SMBus-only and
+# that `imuctl devices --scan --i2c` finds CHIP at ADDR. Sets $bus (the N of /dev/i2c-N).
+kt_played_i2c_chip() {
+    kt_load i2c-dev
+    kt_load_fresh i2c-stub chip_addr="$2"
+    kt_load gpio-sim
+    kt_gpio_sim drdy 4
+    bus=$(kt_i2c_stub_bus) || kt_fail "i2c-stub made no /dev/i2c-N"
+    kt_log "i2c-stub on /dev/i2c-$bus, $1 at $2, data-ready on $KT_GPIO_CHIP line 0"
+    kt_bg player.log kt-imu-i2c --chip "$1" --bus "/dev/i2c-$bus" \
+        --pull "$KT_GPIO_LINES/sim_gpio0/pull" --truth truth.csv --period-ms "$3" --ready player.ready
+    kt_wait 10 -e player.ready || { cat player.log; kt_fail "player did not start: $(tail -n1 player.log)"; }
+    grep -q 'SMBus-only' player.log || kt_fail "the adapter is not SMBus-only: $(head -n1 player.log)"
+    imuctl devices --scan --i2c "/dev/i2c-$bus" > scan.txt || kt_fail "imuctl devices --scan --i2c failed: $(tail -n1 scan.txt)"
+    grep -q "^$2 *$1 " scan.txt || kt_fail "the scan did not find $1 at $2: $(cat scan.txt)"
+}
+
+# kt_check_played KT_CHECK_ARGS...: records 40 samples from the running imud and checks them
+# against the player's truth (kt_check rec.csv "" ARGS), and that imud counted no bus error.
+kt_check_played() {
+    kt_record 40 rec.csv
+    imuctl -s "$KT_SOCK" -j devices > devices.json
+    cat player.log devices.json
+    kt_check rec.csv "" "$@"
+    grep -q '"bus_errors":0' devices.json || kt_fail "imud counted bus errors: $(grep -o '"stats":{[^}]*}' devices.json)"
+}
+
 # kt_start_imud URI...: runs imud in the foreground of a background job on $KT_SOCK with these
 # devices and no config or state; waits until the socket exists.
 kt_start_imud() {
