@@ -1,8 +1,6 @@
 // imuctl allan LOG.csv: the overlapping Allan deviation of a still log (est::allan_deviation),
 // per axis of the gyro or accelerometer, with the noise terms read off it (N, B, K) in SI and
 // in datasheet units; --csv writes the curve, --plot a log-log PNG (tools/allan_plot.py).
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -17,6 +15,7 @@
 #include "estimator/allan.hpp"
 #include "tools/imuctl/commands.hpp"
 #include "tools/imuctl/offline_io.hpp"
+#include "tools/imuctl/plot_script.hpp"
 
 namespace imuctl {
 
@@ -101,47 +100,6 @@ void write_allan_csv(const std::string& path, const std::vector<AxisResult>& axe
     out.finish();
 }
 
-// tools/allan_plot.py: --plot-script, $IMUD_ALLAN_PLOT, the source tree next to a build tree
-// (build/tools/imuctl/imuctl), or an installed copy (<prefix>/share/imud/).
-fs::path find_allan_plot_script(const std::string& given) {
-    if (!given.empty()) return given;
-    if (const char* e = std::getenv("IMUD_ALLAN_PLOT"); e != nullptr && *e != '\0') return e;
-    std::error_code ec;
-    const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-    std::vector<fs::path> candidates{"tools/allan_plot.py"};
-    if (!ec)
-        for (fs::path d = exe.parent_path(); !d.empty() && d != d.root_path();
-             d = d.parent_path()) {
-            candidates.push_back(d / "tools/allan_plot.py");
-            candidates.push_back(d / "share/imud/allan_plot.py");
-        }
-    for (const auto& c : candidates)
-        if (fs::is_regular_file(c, ec)) return c;
-    throw Failure(kInputError, "cannot find tools/allan_plot.py; pass --plot-script PATH");
-}
-
-void run_allan_plot(const fs::path& script, const std::string& csv, const std::string& png,
-                    const std::string& title) {
-    // fork/exec, not system(): no shell quoting of user paths.
-    std::vector<std::string> args{"/usr/bin/python3", script.string(), csv, png, title};
-    std::vector<char*> argv;
-    for (auto& a : args) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    std::cout.flush();
-    const pid_t pid = fork();
-    if (pid < 0) throw Failure(kInputError, "fork failed for the plot script");
-    if (pid == 0) {
-        execv(argv[0], argv.data());
-        std::perror("imuctl: /usr/bin/python3");
-        _exit(127);
-    }
-    int status = 0;
-    while (waitpid(pid, &status, 0) < 0) {
-    }
-    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
-        throw Failure(kInputError, "the plot script " + script.string() + " failed");
-}
-
 void print_allan_text(const ImuLog& log, const std::vector<AxisResult>& axes, std::size_t n,
                       double dt, const AllanOptions& o, const AllanUnits& u) {
     const auto& c = axes.front().curve;
@@ -222,7 +180,8 @@ void run_allan(const AllanOptions& o, const GlobalOptions& g) {
     if (csv != o.csv) write_allan_csv(csv, axes, u);
     const std::string title = fs::path(log.name).filename().string() + " (" + o.sensor + ")";
     try {
-        run_allan_plot(find_allan_plot_script(o.plot_script), csv, o.plot, title);
+        run_plot_script(find_plot_script(o.plot_script, "IMUD_ALLAN_PLOT", "allan_plot.py"),
+                        {csv, o.plot, title});
     } catch (...) {
         if (csv != o.csv) fs::remove(csv);
         throw;

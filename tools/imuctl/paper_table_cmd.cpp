@@ -13,8 +13,6 @@
 //          the last rest (BROAD DATA_NOTES: the bias is stable to ~0.01-0.03 deg/s).
 //          Intervals: the motion phases (movement == 1), where compensation matters.
 //          static: mean raw gyro over the first rest (a calibration at power-on).
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <array>
@@ -34,6 +32,7 @@
 #include "tools/imuctl/commands.hpp"
 #include "tools/imuctl/offline_io.hpp"
 #include "tools/imuctl/offline_run.hpp"
+#include "tools/imuctl/plot_script.hpp"
 
 namespace imuctl {
 
@@ -337,48 +336,6 @@ void write_series(const Run& run, const std::vector<MethodResult>& res, const fs
     out.finish();
 }
 
-// tools/paper_plots.py: --plot-script, $IMUD_PAPER_PLOTS, the source tree next to a build
-// tree (build/tools/imuctl/imuctl), or the installed copy (<prefix>/share/imud/).
-fs::path find_plot_script(const std::string& given) {
-    if (!given.empty()) return given;
-    if (const char* e = std::getenv("IMUD_PAPER_PLOTS"); e != nullptr && *e != '\0') return e;
-    std::error_code ec;
-    const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-    std::vector<fs::path> candidates{"tools/paper_plots.py"};
-    if (!ec) {
-        for (fs::path d = exe.parent_path(); !d.empty() && d != d.root_path();
-             d = d.parent_path()) {
-            candidates.push_back(d / "tools/paper_plots.py");
-            candidates.push_back(d / "share/imud/paper_plots.py");
-        }
-    }
-    for (const auto& c : candidates)
-        if (fs::is_regular_file(c, ec)) return c;
-    throw Failure(kInputError, "cannot find tools/paper_plots.py; pass --plot-script PATH");
-}
-
-void run_plots(const fs::path& script, const fs::path& dir, const std::vector<std::string>& keys) {
-    // fork/exec, not system(): no shell quoting of user paths.
-    std::vector<std::string> args{"/usr/bin/python3", script.string(), dir.string()};
-    args.insert(args.end(), keys.begin(), keys.end());
-    std::vector<char*> argv;
-    for (auto& a : args) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    std::cout.flush();
-    const pid_t pid = fork();
-    if (pid < 0) throw Failure(kInputError, "fork failed for the plot script");
-    if (pid == 0) {
-        execv(argv[0], argv.data());
-        std::perror("imuctl: /usr/bin/python3");
-        _exit(127);
-    }
-    int status = 0;
-    while (waitpid(pid, &status, 0) < 0) {
-    }
-    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
-        throw Failure(kInputError, "the plot script " + script.string() + " failed");
-}
-
 struct PaperOptions {
     std::string trial, plots, plot_script;
     bool sim = false;
@@ -425,7 +382,12 @@ void run_paper_table(const PaperOptions& o, const GlobalOptions& g) {
         }
     }
     if (g.json) std::cout << j.dump(2) << "\n";
-    if (!o.plots.empty()) run_plots(find_plot_script(o.plot_script), o.plots, keys);
+    if (!o.plots.empty()) {
+        std::vector<std::string> args{o.plots};
+        args.insert(args.end(), keys.begin(), keys.end());
+        run_plot_script(find_plot_script(o.plot_script, "IMUD_PAPER_PLOTS", "paper_plots.py"),
+                        args);
+    }
 }
 
 }  // namespace
