@@ -9,6 +9,7 @@
 #include "devices/chips/companion_mag.hpp"
 #include "devices/chips/invensense/icm42688_regs.hpp"
 #include "devices/chips/invensense/icm42688_selftest.hpp"
+#include "devices/chips/menu_index.hpp"
 #include "devices/format_number.hpp"
 
 namespace imud::chips {
@@ -38,13 +39,6 @@ std::vector<std::string> icm_aaf_menu() {
     for (const auto& r : icm426xx::kAafRows) m.emplace_back(r.name);
     m.emplace_back("off");
     return m;
-}
-
-template <std::size_t N>
-std::size_t icm_index(const std::array<const char*, N>& names, const std::string& v) {
-    for (std::size_t i = 0; i < N; ++i)
-        if (v == names[i]) return i;
-    return N;
 }
 
 class Icm426xx final : public ChipDriver {
@@ -141,10 +135,10 @@ public:
     void set_control(const std::string& name, const ControlValue& value) override {
         const ControlInfo c = find_control(controls(), name);
         const auto v = std::get<std::string>(check_control_value(c, value));
-        if (c.name == "odr") odr_ = icm_index(ic::kOdrNames, v);
-        if (c.name == "accel_range") accel_ = icm_index(ic::kAccelRangeNames, v);
-        if (c.name == "gyro_range") gyro_ = icm_index(ic::kGyroRangeNames, v);
-        if (c.name == "dlpf") filter_ = icm_index(ic::kFilterNames, v);
+        if (c.name == "odr") odr_ = menu_index(ic::kOdrNames, v);
+        if (c.name == "accel_range") accel_ = menu_index(ic::kAccelRangeNames, v);
+        if (c.name == "gyro_range") gyro_ = menu_index(ic::kGyroRangeNames, v);
+        if (c.name == "dlpf") filter_ = menu_index(ic::kFilterNames, v);
         if (c.name == "aaf") {
             const auto m = icm_aaf_menu();
             aaf_ = static_cast<std::size_t>(std::find(m.begin(), m.end(), v) - m.begin());

@@ -11,6 +11,7 @@
 
 #include "devices/byte_order.hpp"
 #include "devices/chips/companion_mag.hpp"
+#include "devices/chips/menu_index.hpp"
 #include "devices/chips/st/lsm6dsx_regs.hpp"
 #include "devices/chips/st/lsm6dsx_selftest.hpp"
 #include "devices/chips/st/lsm6dsx_shub.hpp"
@@ -40,13 +41,6 @@ constexpr SxVariant kSxVariants[] = {
     {"lsm6dsox", sx::kWhoAmILsm6dso, false},
     {"ism330dhcx", sx::kWhoAmIIsm330dhcx, true},
 };
-
-template <std::size_t N>
-std::size_t sx_index(const std::array<const char*, N>& names, const std::string& v) {
-    for (std::size_t i = 0; i < N; ++i)
-        if (v == names[i]) return i;
-    return N;
-}
 
 class Lsm6dsx final : public ChipDriver {
 public:
@@ -145,9 +139,9 @@ public:
     void set_control(const std::string& name, const ControlValue& value) override {
         const ControlInfo c = find_control(controls(), name);
         const auto v = std::get<std::string>(check_control_value(c, value));
-        if (c.name == "odr") odr_ = sx_index(sx::kOdrNames, v);
-        if (c.name == "accel_range") accel_ = sx_index(sx::kAccelRangeNames, v);
-        if (c.name == "gyro_range") gyro_ = sx_index(sx::kGyroRangeNames, v);
+        if (c.name == "odr") odr_ = menu_index(sx::kOdrNames, v);
+        if (c.name == "accel_range") accel_ = menu_index(sx::kAccelRangeNames, v);
+        if (c.name == "gyro_range") gyro_ = menu_index(sx::kGyroRangeNames, v);
         if (!probed_) return;
         apply();
         mag_.set_host_odr(odr_hz());

@@ -9,6 +9,7 @@
 #include <thread>
 
 #include "devices/byte_order.hpp"
+#include "devices/chips/menu_index.hpp"
 #include "devices/chips/st/lsm9ds1_regs.hpp"
 #include "devices/format_number.hpp"
 #include "devices/units.hpp"
@@ -26,13 +27,6 @@ namespace r = lsm9ds1;
 constexpr double kRadPerDeg = std::numbers::pi / 180.0;
 constexpr double kMicroteslaPerMilligauss = 0.1;  // 1 gauss = 100 µT
 constexpr int kResetPolls = 20;  // × 1 ms: the reset bits self-clear (CTRL_REG8, CTRL_REG2_M)
-
-template <std::size_t N>
-std::size_t menu_index(const std::array<const char*, N>& names, const std::string& v) {
-    for (std::size_t i = 0; i < N; ++i)
-        if (v == names[i]) return i;
-    return N;  // unreachable after check_control_value()
-}
 
 template <std::size_t N>
 std::vector<std::string> menu_of(const std::array<const char*, N>& names) {
