@@ -27,17 +27,23 @@ bool any_contains(const std::vector<std::string>& lines, const std::string& frag
                        [&](const std::string& l) { return l.find(fragment) != std::string::npos; });
 }
 
+// The daemon-level check of the issue: a fresh client gets ?DEVICES answered within 1 s.
+void expect_devices_within_a_second(const std::string& path) {
+    Client c(path);
+    EXPECT_EQ(c.request("?DEVICES;", "DEVICES", 1000ms).at("class"), "DEVICES");
+}
+
+// The out-of-descriptors test and its helpers, down to the #endif. Not built with ASan/UBSan
+// (IMUD_SANITIZE, which -fsanitize=address marks): their runtime needs descriptors of its own
+// (UBSan's vptr check opens a pipe to probe memory) and aborts the server once they run out.
+// The plain build runs it (tools/test.sh runs both); compiled out rather than skipped, so no
+// run counts a skip as a pass.
+#if !defined(__SANITIZE_ADDRESS__)
 std::size_t count_containing(const std::string& text, const std::string& fragment) {
     std::size_t n = 0;
     for (auto at = text.find(fragment); at != std::string::npos; at = text.find(fragment, at + 1))
         ++n;
     return n;
-}
-
-// The daemon-level check of the issue: a fresh client gets ?DEVICES answered within 1 s.
-void expect_devices_within_a_second(const std::string& path) {
-    Client c(path);
-    EXPECT_EQ(c.request("?DEVICES;", "DEVICES", 1000ms).at("class"), "DEVICES");
 }
 
 // In a forked child: `fd` becomes `target`, kept across exec. dup2 onto itself would keep
@@ -154,17 +160,7 @@ private:
     std::string path_;
 };
 
-// Built with ASan/UBSan (IMUD_SANITIZE, which -fsanitize=address marks): their runtime needs
-// descriptors of its own (UBSan's vptr check opens a pipe to probe memory) and aborts the
-// server once they run out, so this test runs in the plain build only (tools/test.sh runs both).
-#if defined(__SANITIZE_ADDRESS__)
-constexpr bool kSanitized = true;
-#else
-constexpr bool kSanitized = false;
-#endif
-
 TEST(ServerOutOfFds, ExcessClientsAreToldWhyAndTheServerDoesNotSpin) {
-    if (kSanitized) GTEST_SKIP() << "the sanitizer runtime itself needs descriptors";
     TempDir dir;
     const std::string path = dir.file("imud.sock");
     const std::string log = dir.file("server.log");
@@ -227,6 +223,7 @@ TEST(ServerOutOfFds, ExcessClientsAreToldWhyAndTheServerDoesNotSpin) {
               std::string::npos)
         << text;
 }
+#endif  // !__SANITIZE_ADDRESS__
 
 // Old code: listen(fd, 128), and the 129th of a burst of non-blocking connects got EAGAIN.
 TEST_F(ServerHostile, ABurstOf1000ConnectsIsQueuedNotRefused) {
@@ -358,15 +355,20 @@ private:
 TEST_F(ServerHostile, ConnectionsPerUidAreCappedBelowTheGlobalCap) {
     std::unique_ptr<OtherUidClient> other;
     if (geteuid() == 0) other = std::make_unique<OtherUidClient>(path);
-    std::mutex log_mu;
-    std::vector<std::string> log;
+    // Shared with the server's log callback: the server (a fixture member) outlives this
+    // body and may still log while it stops; a local mutex would be gone by then.
+    struct Log {
+        std::mutex mu;
+        std::vector<std::string> lines;
+    };
+    const auto server_log = std::make_shared<Log>();
     ServerOptions opt;
     opt.mode = 0666;
     opt.max_clients = 10;
     opt.max_clients_per_uid = 3;
-    opt.log = [&](const std::string& line) {
-        std::lock_guard lk(log_mu);
-        log.push_back(line);
+    opt.log = [server_log](const std::string& line) {
+        std::lock_guard lk(server_log->mu);
+        server_log->lines.push_back(line);
     };
     start(opt);
     std::vector<std::unique_ptr<Client>> mine;
@@ -384,7 +386,8 @@ TEST_F(ServerHostile, ConnectionsPerUidAreCappedBelowTheGlobalCap) {
         EXPECT_EQ(other->go(), 0) << "another uid still gets in";
     }
     {
-        std::lock_guard lk(log_mu);
+        std::lock_guard lk(server_log->mu);
+        const auto& log = server_log->lines;
         EXPECT_EQ(std::count_if(
                       log.begin(), log.end(),
                       [&](const std::string& l) { return l.find(refusal) != std::string::npos; }),
