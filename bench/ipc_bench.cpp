@@ -1,7 +1,9 @@
 // ipc_bench: a real imud on sim: and N real socket clients; measures sample-to-client latency,
-// loss for clients that keep reading, and the daemon's CPU and memory.
-//   ipc_bench --clients N --rate HZ --seconds S [--imud PATH]
-// Prints one JSON object: p50_us, p99_us, p999_us, lost, received, cpu_percent, rss_kib.
+// loss for clients that keep reading, and the daemon's CPU and memory; then the floor of the
+// same fan-out on this machine (bench/fanout_floor) and imud's ratio to it.
+//   ipc_bench --clients N --rate HZ --seconds S [--batch-ms MS] [--no-floor] [--imud PATH]
+// Prints one JSON object: p50_us, p99_us, p999_us, lost, received, cpu_percent, rss_kib,
+// floor_p50_us, floor_p99_us, floor_cpu_percent, p99_ratio, cpu_ratio.
 #include <signal.h>
 #include <spawn.h>
 #include <sys/epoll.h>
@@ -25,6 +27,8 @@
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
+
+#include "bench/fanout_floor.hpp"
 
 extern char** environ;
 
@@ -89,6 +93,8 @@ bool int_field(std::string_view line, std::string_view key, long long& out) {
 struct Options {
     int clients = 1;
     double rate = 1000, seconds = 10, warmup = 2;
+    double batch_ms = 1;  // the sim's batch: 1 = each sample on its own, as a data-ready chip
+    bool floor = true;
     std::string imud = IMUD_BENCH_IMUD;
 };
 
@@ -101,7 +107,8 @@ struct Measurement {
 
 // imud on sim: at the given rate, on a socket in `dir`; its pid, 0 when it did not start.
 pid_t spawn_imud(const Options& o, const std::string& sock) {
-    const std::string uri = "sim:?rate=" + std::to_string(o.rate) + "&seed=1";
+    const std::string uri = "sim:?rate=" + std::to_string(o.rate) +
+                            "&batch_ms=" + std::to_string(o.batch_ms) + "&seed=1";
     std::vector<std::string> args{o.imud, "--foreground", "--user",   "",   "--config",
                                   "",     "--no-state",   "--socket", sock, "--device",
                                   uri};
@@ -185,7 +192,7 @@ Measurement measure(const Options& o, pid_t pid, std::vector<Conn>& conns, int e
     return m;
 }
 
-void print_report(const Options& o, Measurement& m) {
+void print_report(const Options& o, Measurement& m, const imud::bench::FloorResult* floor) {
     std::sort(m.lat.begin(), m.lat.end());
     auto pct = [&](double p) {
         if (m.lat.empty()) return 0.0;
@@ -205,6 +212,13 @@ void print_report(const Options& o, Measurement& m) {
         {"overflows", m.overflows},
         {"cpu_percent", 100.0 * static_cast<double>(m.cpu_ticks) / ticks / o.seconds},
         {"rss_kib", m.rss_kib}};
+    if (floor) {
+        out["floor_p50_us"] = floor->p50_us;
+        out["floor_p99_us"] = floor->p99_us;
+        out["floor_cpu_percent"] = floor->publisher_cpu_percent;
+        out["p99_ratio"] = out["p99_us"].get<double>() / floor->p99_us;
+        out["cpu_ratio"] = out["cpu_percent"].get<double>() / floor->publisher_cpu_percent;
+    }
     std::cout << out.dump() << "\n";
 }
 
@@ -215,6 +229,9 @@ int run(int argc, char** argv) {
     app.add_option("--rate", o.rate, "sim: sample rate [Hz]")->check(CLI::Range(1.0, 8000.0));
     app.add_option("--seconds", o.seconds, "measured time [s]")->check(CLI::Range(1.0, 3600.0));
     app.add_option("--warmup", o.warmup, "unmeasured start [s]");
+    app.add_option("--batch-ms", o.batch_ms, "sim: batch_ms, its FIFO-like batch [ms]")
+        ->check(CLI::Range(1.0, 1000.0));
+    app.add_flag("--floor,!--no-floor", o.floor, "also measure the fan-out floor (default on)");
     app.add_option("--imud", o.imud, "imud binary");
     CLI11_PARSE(app, argc, argv);
 
@@ -238,7 +255,9 @@ int run(int argc, char** argv) {
     close(ep);
     std::filesystem::remove_all(dir);
     if (!connected) return 1;
-    print_report(o, m);
+    imud::bench::FloorResult floor;
+    if (o.floor) floor = imud::bench::run_fanout_floor(o.clients, o.rate, o.seconds);
+    print_report(o, m, o.floor ? &floor : nullptr);
     return 0;
 }
 

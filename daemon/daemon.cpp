@@ -219,7 +219,9 @@ std::thread start_estimator(SampleQueue& queue, DeviceManager& devices, ipc::Ser
         while (running.load(std::memory_order_relaxed)) {
             batch.clear();
             queue.pop_all(batch, std::chrono::milliseconds(100));
+            server.begin_batch();
             devices.run_batch(batch, publish);
+            server.end_batch();
         }
     });
 }

@@ -38,6 +38,17 @@ void SampleQueue::push(const Sample& s) {
     if (wake) cv_.notify_one();
 }
 
+void SampleQueue::push_many(const Sample* s, std::size_t n) {
+    if (n == 0) return;
+    bool wake = false;
+    {
+        std::lock_guard lock(mu_);
+        for (std::size_t i = 0; i < n; ++i) push_locked(s[i]);
+        wake = consumers_waiting_ > 0;
+    }
+    if (wake) cv_.notify_one();
+}
+
 bool SampleQueue::push_wait(const Sample& s, std::chrono::milliseconds timeout) {
     bool wake = false;
     {

@@ -18,6 +18,9 @@ public:
 
     /// Called from device threads. Never blocks beyond a short critical section.
     void push(const Sample& s);
+    /// push() of `n` samples under one lock with at most one wake-up: a device that reads a
+    /// FIFO (or the sim's batch) costs the estimator thread one wake per batch, not per sample.
+    void push_many(const Sample* s, std::size_t n);
 
     /// For finite sources (replay at full speed) that must not lose data: waits up to `timeout`
     /// for a free slot instead of dropping. Returns false (sample not queued) on timeout or

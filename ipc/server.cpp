@@ -159,6 +159,10 @@ struct Server::Impl {
     // Clients with fresh output for the server thread to write.
     std::mutex flush_mu;
     std::vector<std::shared_ptr<Conn>> to_flush;
+    // The publishing thread's own (begin_batch .. end_batch): clients whose buffer was empty
+    // when the batch's first line for them was queued; end_batch writes each once.
+    bool batching = false;
+    std::vector<std::shared_ptr<Conn>> batch_written;
     // Clients whose handle_later reply was sent: the server thread reads on (same eventfd).
     std::vector<std::weak_ptr<Conn>> resumed;
 
@@ -166,7 +170,7 @@ struct Server::Impl {
         std::atomic<std::uint64_t> accepted{0}, rejected_full{0}, requests{0}, bad_requests{0},
             denied{0}, samples_published{0}, lines_encoded{0}, lines_sent{0}, samples_dropped{0},
             disconnected_flood{0}, disconnected_slow{0}, disconnected_error{0}, rejected_uid{0},
-            rejected_fd{0}, disconnected_idle{0};
+            rejected_fd{0}, disconnected_idle{0}, sends{0};
     } n;
 
     Impl(ServerOptions o, Handler& h)
@@ -200,6 +204,9 @@ struct Server::Impl {
     void close_conn(Conn& c, std::atomic<std::uint64_t>* reason, const std::string& farewell = {});
     void close_all();
     void flush_queued();
+    // A client with new lines and no write pending: write now (up to `direct_left` clients)
+    // or hand it to the server thread; true when it was handed over (wake the thread).
+    bool start_write(const std::shared_ptr<Conn>& cp, std::size_t& direct_left);
 
     // Under c.mu.
     void flush_locked(Conn& c);
@@ -665,6 +672,7 @@ void Server::Impl::flush_locked(Conn& c) {
         while (c.pending() > 0 && !c.dead) {
             const ssize_t k =
                 send(c.fd, c.out.data() + c.out_off, c.pending(), MSG_NOSIGNAL | MSG_DONTWAIT);
+            ++n.sends;
             if (k > 0) {
                 c.out_off += static_cast<std::size_t>(k);
                 continue;
@@ -887,17 +895,41 @@ void Server::publish(const SampleReport& r, double device_rate_hz) {
             c.out += lines[i];
             ++m.n.lines_sent;
         }
-        if (!was_empty) continue;  // a write is pending already; EPOLLOUT continues it
-        if (direct_left > 0) {
-            --direct_left;
-            m.flush_locked(c);
-        } else if (!c.flush_queued) {
-            c.flush_queued = true;
-            std::lock_guard fl(m.flush_mu);  // order: client mutex, then flush_mu
-            m.to_flush.push_back(cp);
-            queued = true;
-        }
+        if (!was_empty) continue;  // a write is pending already (or this batch's end does)
+        if (m.batching)
+            m.batch_written.push_back(cp);
+        else
+            queued = m.start_write(cp, direct_left) || queued;
     }
+    if (queued) wake(m.wake_fd);
+}
+
+bool Server::Impl::start_write(const std::shared_ptr<Conn>& cp, std::size_t& direct_left) {
+    Conn& c = *cp;
+    if (direct_left > 0) {
+        --direct_left;
+        flush_locked(c);
+        return false;
+    }
+    if (c.flush_queued) return false;
+    c.flush_queued = true;
+    std::lock_guard fl(flush_mu);  // order: client mutex, then flush_mu
+    to_flush.push_back(cp);
+    return true;
+}
+
+void Server::begin_batch() { impl_->batching = true; }
+
+void Server::end_batch() {
+    Impl& m = *impl_;
+    m.batching = false;
+    bool queued = false;
+    std::size_t direct_left = m.opt.direct_writes;
+    for (const auto& cp : m.batch_written) {
+        std::lock_guard lk(cp->mu);
+        if (!cp->dead && cp->pending() > 0) queued = m.start_write(cp, direct_left) || queued;
+    }
+    m.batch_written.clear();
     if (queued) wake(m.wake_fd);
 }
 
@@ -946,6 +978,7 @@ std::map<std::string, std::uint64_t> Server::stats() const {
     s["rejected_uid"] = m.n.rejected_uid;
     s["rejected_fd"] = m.n.rejected_fd;
     s["disconnected_idle"] = m.n.disconnected_idle;
+    s["sends"] = m.n.sends;
     return s;
 }
 

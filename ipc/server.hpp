@@ -112,6 +112,11 @@ public:
     /// direct_writes clients) or wakes the server thread to. Never blocks on a client. Costs one
     /// atomic load when nobody watches.
     void publish(const SampleReport& r, double device_rate_hz);
+    /// Brackets the publish() calls of one batch of samples (on the one publishing thread):
+    /// lines are queued as they are published and each client is written once at
+    /// end_batch(), so a FIFO's burst costs one send per client, not one per sample.
+    void begin_batch();
+    void end_batch();
 
     /// An event line (DEVICE ..., ending in '\n') to every watching client. Events are not
     /// dropped like samples; a client that lets them pile up past twice its buffer is closed.
@@ -122,7 +127,7 @@ public:
     /// Counters: clients, watching, accepted, rejected_full, rejected_uid (per-uid cap),
     /// rejected_fd (out of descriptors), requests, bad_requests, denied, samples_published,
     /// lines_encoded, lines_sent, dropped (samples), disconnected_flood, disconnected_slow,
-    /// disconnected_error, disconnected_idle (no request in time).
+    /// disconnected_error, disconnected_idle (no request in time), sends (send() calls).
     std::map<std::string, std::uint64_t> stats() const;
 
     /// The socket path (as given).

@@ -32,14 +32,16 @@ Vec3d get_vec3(const DeviceUri& uri, const std::string& key, const Vec3d& def, d
 }  // namespace
 
 SimConfig SimConfig::from_uri(const DeviceUri& uri) {
-    uri.require_known_keys({"rate", "seed", "profile", "bias", "bias_tc", "bias_instability",
-                            "bias_tau", "gyro_noise", "accel_noise", "mag", "mag_rate", "mag_noise",
-                            "disturbance", "field", "dip", "temp", "temp_rise", "temp_slope"});
+    uri.require_known_keys({"rate", "batch_ms", "seed", "profile", "bias", "bias_tc",
+                            "bias_instability", "bias_tau", "gyro_noise", "accel_noise", "mag",
+                            "mag_rate", "mag_noise", "disturbance", "field", "dip", "temp",
+                            "temp_rise", "temp_slope"});
     if (!uri.path.empty())
         throw uri.error("path '" + uri.path +
                         "': sim takes no path (options go after '?', e.g. sim:?rate=1000)");
     SimConfig c;
     c.rate_hz = uri.get_double("rate", c.rate_hz, 1, 8000);
+    c.batch_ms = uri.get_double("batch_ms", c.batch_ms, 1, 1000);
     c.seed = static_cast<std::uint64_t>(
         uri.get_int("seed", 1, 0, std::numeric_limits<long long>::max()));
     c.profile = uri.get("profile", c.profile);

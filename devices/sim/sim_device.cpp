@@ -1,5 +1,6 @@
 // Pacing: sample k is due at start + model time(k). The thread sleeps with an absolute
-// deadline (no drift accumulates) and emits every due sample on waking.
+// deadline (no drift accumulates), at least batch_ms between wake-ups, and emits every due
+// sample on waking in one SampleQueue::push_many.
 #include "devices/sim/sim_device.hpp"
 
 #include <algorithm>
@@ -16,7 +17,10 @@ const std::vector<std::string> kProfiles{"still", "turns", "mixed", "motion"};
 
 }  // namespace
 
-SimDevice::SimDevice(const SimConfig& config, std::string uri) : model_(config), initial_(config) {
+SimDevice::SimDevice(const SimConfig& config, std::string uri)
+    : model_(config),
+      initial_(config),
+      batch_ns_(static_cast<std::int64_t>(config.batch_ms * 1e6)) {
     info_.uri = std::move(uri);
     info_.driver = "sim";
     info_.stable_id = "sim-" + std::to_string(config.seed);
@@ -56,19 +60,21 @@ void SimDevice::run() {
     while (!stop_) {
         const std::int64_t now = mono_ns();
         std::int64_t next_due = 0;
+        due_.clear();
         {
             std::lock_guard lock(mu_);
             while (start_ns_ + model_.next_t_ns() <= now) {
                 Sample s = model_.next();
                 s.device = ctx_.slot;
                 s.t_ns += start_ns_;
-                ctx_.queue->push(s);
-                samples_.fetch_add(1, std::memory_order_relaxed);
+                due_.push_back(s);
             }
             next_due = start_ns_ + model_.next_t_ns();
         }
+        ctx_.queue->push_many(due_.data(), due_.size());
+        samples_.fetch_add(due_.size(), std::memory_order_relaxed);
         const std::int64_t wake =
-            std::min(std::max(next_due, last_wake + kMinWakeNs), now + kMaxSleepNs);
+            std::min(std::max(next_due, last_wake + batch_ns_), now + kMaxSleepNs);
         sleep_until_ns(wake);
         last_wake = wake;
         wakeups_.fetch_add(1, std::memory_order_relaxed);

@@ -5,6 +5,7 @@
 #include <memory>
 #include <mutex>
 #include <thread>
+#include <vector>
 
 #include "devices/device.hpp"
 #include "devices/sim/sim_model.hpp"
@@ -33,9 +34,6 @@ public:
 
     /// Longest sleep between wake-ups [ns]: bounds the reaction to stop() at low rates.
     static constexpr std::int64_t kMaxSleepNs = 50'000'000;
-    /// Shortest period between wake-ups [ns]: due samples are emitted in batches, so the
-    /// thread wakes at most ~1 kHz whatever the rate.
-    static constexpr std::int64_t kMinWakeNs = 1'000'000;
 
 private:
     void run();
@@ -48,6 +46,8 @@ private:
     SimConfig initial_;  // for the controls' defaults
     DeviceStatusCell status_;
     std::int64_t start_ns_ = 0;
+    std::int64_t batch_ns_;    // shortest period between wake-ups (SimConfig::batch_ms)
+    std::vector<Sample> due_;  // one wake-up's samples, pushed together
     std::atomic<bool> stop_{false};
     std::atomic<std::uint64_t> samples_{0};
     std::atomic<std::uint64_t> wakeups_{0};

@@ -71,6 +71,7 @@ void SimConfig::validate() const {
         if (!ok) throw std::invalid_argument("sim: " + what);
     };
     need(rate_hz >= 1 && rate_hz <= 8000, "rate_hz must be in [1, 8000]");
+    need(batch_ms >= 1 && batch_ms <= 1000, "batch_ms must be in [1, 1000]");
     need(profile == "still" || profile == "turns" || profile == "mixed" || profile == "motion",
          "profile must be still, turns, mixed or motion, got '" + profile + "'");
     need(!has_mag || (mag_rate_hz >= 0.1 && mag_rate_hz <= 8000),

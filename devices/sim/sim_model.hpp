@@ -21,7 +21,10 @@ struct DeviceUri;
 /// Everything the simulation can vary. SI units (rad/s, m/s², µT, °C, s) unless the name says
 /// otherwise; the URI takes degrees (see docs/devices.md) and from_uri() converts.
 struct SimConfig {
-    double rate_hz = 1000;   ///< output rate of gyro/acc [Hz], 1..8000
+    double rate_hz = 1000;  ///< output rate of gyro/acc [Hz], 1..8000
+    /// Pacing only (SimDevice): due samples are emitted together every batch_ms [ms], 1..1000,
+    /// as a driver reading a chip's FIFO at a watermark would. Timestamps stay per sample.
+    double batch_ms = 10;
     std::uint64_t seed = 1;  ///< same seed (and config) → identical samples
     /// Gyroscope bias at temp_start_c [rad/s] (0.3, -0.2, 0.5) deg/s.
     Vec3d bias_rad_s{0.3 * kDegToRad, -0.2 * kDegToRad, 0.5 * kDegToRad};

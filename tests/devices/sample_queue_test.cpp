@@ -31,6 +31,20 @@ TEST(SampleQueue, PopAllReturnsSamplesInOrder) {
     EXPECT_EQ(q.pop_all(out, 1ms), 0u);
 }
 
+TEST(SampleQueue, PushManyQueuesInOrderAndDropsTheOldestWhenFull) {
+    SampleQueue q(8);
+    std::vector<Sample> burst;
+    for (std::uint64_t i = 0; i < 11; ++i) burst.push_back(make(2, i));
+    q.push_many(burst.data(), 5);
+    q.push_many(burst.data(), 0);  // nothing, no wake-up
+    EXPECT_EQ(q.size(), 5u);
+    q.push_many(burst.data() + 5, 6);  // 11 in a queue of 8: the 3 oldest go
+    std::vector<Sample> out;
+    ASSERT_EQ(q.pop_all(out, 0ms), 8u);
+    for (std::uint64_t i = 0; i < 8; ++i) EXPECT_EQ(out[i].seq, i + 3);
+    EXPECT_EQ(q.take_dropped(2), 3u);
+}
+
 TEST(SampleQueue, WrapsAroundTheRing) {
     SampleQueue q(4);
     std::vector<Sample> out;

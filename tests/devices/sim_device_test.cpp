@@ -53,6 +53,33 @@ TEST(SimDevice, DeliversIncreasingSamplesOnClockMonotonic) {
     dev.stop();  // idempotent
 }
 
+// batch_ms paces like a FIFO read at a watermark: few wake-ups, every sample still stamped at
+// its own instant (issue 14: a wake-up per sample was most of an idle daemon's CPU).
+TEST(SimDevice, EmitsInBatchesOfBatchMs) {
+    SimConfig c;
+    c.rate_hz = 1000;
+    c.batch_ms = 20;
+    SimDevice dev(c, "sim:?batch_ms=20");
+    SampleQueue q(1 << 16);
+    test::StatusLog log;
+    dev.start({&q, 0, log.callback()});
+    const auto got = collect(q, 400);
+    dev.stop();
+    ASSERT_GE(got.size(), 400u);
+    for (std::size_t i = 1; i < got.size(); ++i)
+        ASSERT_EQ(got[i].t_ns - got[i - 1].t_ns, 1'000'000);  // exact spacing at 1 kHz
+    const auto wakeups = dev.stats().at("wakeups");
+    const auto samples = dev.stats().at("samples");
+    // 20 samples per wake-up when on time; a loaded machine only makes batches bigger.
+    EXPECT_LE(wakeups, samples / 20 + 2) << samples << " samples";
+}
+
+TEST(SimDevice, BatchMsIsCheckedAtTheUri) {
+    EXPECT_THROW(make_device("sim:?batch_ms=0"), UriError);
+    EXPECT_THROW(make_device("sim:?batch_ms=5000"), UriError);
+    EXPECT_NO_THROW(make_device("sim:?batch_ms=1"));
+}
+
 TEST(SimDevice, SamplesMatchTheModel) {
     SimConfig c;
     c.seed = 11;

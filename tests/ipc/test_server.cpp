@@ -89,6 +89,31 @@ TEST_P(ServerWriteMode, PublishReachesAWatchingClientInOrder) {
     EXPECT_EQ(counter("lines_sent"), 80u);
 }
 
+// A FIFO's burst of samples: every line arrives in order, and each client is written once for
+// the whole batch (issue 14: one send per sample per client was most of the fan-out's cost).
+TEST_P(ServerWriteMode, ABatchIsWrittenOncePerClient) {
+    start(options());
+    const char* raw_only = R"({"enable":true,"raw":true,"corrected":false,"attitude":false})";
+    auto a = watcher(raw_only);
+    auto b = watcher(raw_only);
+    a->request("?VERSION;", "VERSION");  // the server is idle: no reply left to write
+    b->request("?VERSION;", "VERSION");
+    const auto sends0 = counter("sends");
+    server->begin_batch();
+    for (std::uint64_t seq = 0; seq < 10; ++seq) server->publish(sample("imu0", seq), 1000);
+    EXPECT_FALSE(a->read(50ms).has_value()) << "written before the batch ended";
+    server->end_batch();
+    for (Client* c : {a.get(), b.get()}) {
+        for (std::uint64_t seq = 0; seq < 10; ++seq) {
+            auto j = c->read(3000ms);
+            ASSERT_TRUE(j) << "seq " << seq;
+            EXPECT_EQ(j->at("seq").get<std::uint64_t>(), seq);
+        }
+    }
+    EXPECT_EQ(counter("sends") - sends0, 2u) << "one send per client for 10 samples";
+    EXPECT_EQ(counter("lines_sent"), 20u);
+}
+
 TEST_F(ServerTest, NobodyWatchingMeansNothingEncoded) {
     start();
     auto idle = connect();  // connected but not watching
