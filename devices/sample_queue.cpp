@@ -3,27 +3,39 @@
 #include "devices/sample_queue.hpp"
 
 #include <algorithm>
+#include <cstdlib>
+#include <new>
 #include <stdexcept>
+#include <type_traits>
 #include <utility>
 
 namespace imud {
 
-SampleQueue::SampleQueue(std::size_t capacity) : ring_(capacity) {
+static_assert(std::is_trivially_copyable_v<Sample> && std::is_trivially_destructible_v<Sample>,
+              "the ring is calloc'd storage that samples are assigned into");
+
+// calloc, not a vector: a vector value-initialises all of it (2.4 MB at the default 16384),
+// while calloc'd pages stay untouched until a sample lands there. pop_all rewinds to the
+// start, so only the largest backlog's pages are ever resident. Sample is trivially copyable
+// (an implicit-lifetime type), so assigning into the zeroed storage is well defined.
+SampleQueue::SampleQueue(std::size_t capacity)
+    : ring_(static_cast<Sample*>(std::calloc(capacity, sizeof(Sample)))), capacity_(capacity) {
     if (capacity == 0) throw std::invalid_argument("SampleQueue: capacity must be at least 1");
+    if (!ring_) throw std::bad_alloc();
 }
 
 void SampleQueue::push_locked(const Sample& s) {
-    if (size_ == ring_.size()) {
+    if (size_ == capacity_) {
         // Full: the oldest sample goes, and it is charged to the device that lost it.
         const std::uint32_t victim = ring_[head_].device;
         if (victim >= dropped_.size()) dropped_.resize(std::size_t{victim} + 1, 0);
         ++dropped_[victim];
         ++total_dropped_;
-        head_ = head_ + 1 == ring_.size() ? 0 : head_ + 1;
+        head_ = head_ + 1 == capacity_ ? 0 : head_ + 1;
         --size_;
     }
     std::size_t tail = head_ + size_;
-    if (tail >= ring_.size()) tail -= ring_.size();
+    if (tail >= capacity_) tail -= capacity_;
     ring_[tail] = s;
     ++size_;
 }
@@ -53,12 +65,12 @@ bool SampleQueue::push_wait(const Sample& s, std::chrono::milliseconds timeout) 
     bool wake = false;
     {
         std::unique_lock lock(mu_);
-        if (size_ == ring_.size() && !closed_) {
+        if (size_ == capacity_ && !closed_) {
             ++producers_waiting_;
-            space_cv_.wait_for(lock, timeout, [&] { return size_ < ring_.size() || closed_; });
+            space_cv_.wait_for(lock, timeout, [&] { return size_ < capacity_ || closed_; });
             --producers_waiting_;
         }
-        if (closed_ || size_ == ring_.size()) return false;
+        if (closed_ || size_ == capacity_) return false;
         push_locked(s);
         wake = consumers_waiting_ > 0;
     }
@@ -78,11 +90,9 @@ std::size_t SampleQueue::pop_all(std::vector<Sample>& out, std::chrono::millisec
         }
         n = size_;
         if (n == 0) return 0;
-        const std::size_t first = std::min(n, ring_.size() - head_);
-        out.insert(out.end(), ring_.begin() + static_cast<std::ptrdiff_t>(head_),
-                   ring_.begin() + static_cast<std::ptrdiff_t>(head_ + first));
-        out.insert(out.end(), ring_.begin(),
-                   ring_.begin() + static_cast<std::ptrdiff_t>(n - first));
+        const std::size_t first = std::min(n, capacity_ - head_);
+        out.insert(out.end(), ring_.get() + head_, ring_.get() + head_ + first);
+        out.insert(out.end(), ring_.get(), ring_.get() + (n - first));
         head_ = 0;
         size_ = 0;
         wake_producers = producers_waiting_ > 0;

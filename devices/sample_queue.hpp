@@ -5,6 +5,8 @@
 #include <chrono>
 #include <condition_variable>
 #include <cstdint>
+#include <cstdlib>
+#include <memory>
 #include <mutex>
 #include <vector>
 
@@ -39,7 +41,7 @@ public:
     /// Wakes a waiting consumer; later pops return immediately.
     void close();
 
-    std::size_t capacity() const { return ring_.size(); }
+    std::size_t capacity() const { return capacity_; }
     /// Samples currently queued.
     std::size_t size() const;
     bool closed() const;
@@ -47,7 +49,11 @@ public:
 private:
     mutable std::mutex mu_;
     std::condition_variable cv_;
-    std::vector<Sample> ring_;
+    struct Free {
+        void operator()(Sample* p) const { std::free(p); }
+    };
+    std::unique_ptr<Sample[], Free> ring_;
+    std::size_t capacity_;
     std::size_t head_ = 0;  // index of the oldest sample
     std::size_t size_ = 0;
     std::vector<std::uint64_t> dropped_;  // indexed by device slot
