@@ -100,18 +100,21 @@ struct Options {
 
 // What the clients saw over the measured time, and the daemon's CPU ticks and RSS.
 struct Measurement {
-    std::vector<std::int64_t> lat;  // sample-to-client latency [ns]
-    long long lost = 0, received = 0, overflows = 0;
+    std::vector<std::int64_t> lat;                                // sample-to-client latency [ns]
+    long long lost = 0, received = 0, overflows = 0, served = 0;  // served: clients with lines
     long long cpu_ticks = 0, rss_kib = 0;
 };
 
 // imud on sim: at the given rate, on a socket in `dir`; its pid, 0 when it did not start.
-pid_t spawn_imud(const Options& o, const std::string& sock) {
+// Its config lifts the per-uid cap (64): every bench client is the same user.
+pid_t spawn_imud(const Options& o, const std::string& dir, const std::string& sock) {
+    const std::string config = dir + "/imud.conf";
+    std::ofstream(config) << "max_clients_per_uid = 0\nmax_clients = 4096\n";
     const std::string uri = "sim:?rate=" + std::to_string(o.rate) +
                             "&batch_ms=" + std::to_string(o.batch_ms) + "&seed=1";
-    std::vector<std::string> args{o.imud, "--foreground", "--user",   "",   "--config",
-                                  "",     "--no-state",   "--socket", sock, "--device",
-                                  uri};
+    std::vector<std::string> args{o.imud,     "--foreground", "--user",     "",
+                                  "--config", config,         "--no-state", "--socket",
+                                  sock,       "--device",     uri};
     std::vector<char*> argv_c;
     for (auto& a : args) argv_c.push_back(a.data());
     argv_c.push_back(nullptr);
@@ -186,6 +189,7 @@ Measurement measure(const Options& o, pid_t pid, std::vector<Conn>& conns, int e
             take_lines(c, t_recv, started, m);
         }
     }
+    for (const Conn& c : conns) m.served += c.measuring ? 1 : 0;
     const auto [cpu_end, rss_end] = proc_usage(pid);
     m.cpu_ticks = cpu_end - cpu0;
     m.rss_kib = rss_end;
@@ -205,6 +209,7 @@ void print_report(const Options& o, Measurement& m, const imud::bench::FloorResu
         {"rate_hz", o.rate},
         {"seconds", o.seconds},
         {"received", m.received},
+        {"served", m.served},
         {"p50_us", pct(0.50)},
         {"p99_us", pct(0.99)},
         {"p999_us", pct(0.999)},
@@ -238,7 +243,7 @@ int run(int argc, char** argv) {
     char dir_tmpl[] = "/tmp/ipc-bench-XXXXXX";
     const std::string dir = mkdtemp(dir_tmpl);
     const std::string sock = dir + "/imud.sock";
-    const pid_t pid = spawn_imud(o, sock);
+    const pid_t pid = spawn_imud(o, dir, sock);
     if (pid == 0) {
         std::cerr << "ipc_bench: cannot start " << o.imud << "\n";
         return 1;
@@ -255,6 +260,8 @@ int run(int argc, char** argv) {
     close(ep);
     std::filesystem::remove_all(dir);
     if (!connected) return 1;
+    if (m.served < o.clients)
+        std::cerr << "ipc_bench: only " << m.served << " of " << o.clients << " clients got data\n";
     imud::bench::FloorResult floor;
     if (o.floor) floor = imud::bench::run_fanout_floor(o.clients, o.rate, o.seconds);
     print_report(o, m, o.floor ? &floor : nullptr);
