@@ -19,6 +19,7 @@
 #include <climits>
 #include <cstring>
 #include <list>
+#include <map>
 #include <mutex>
 #include <shared_mutex>
 #include <sstream>
@@ -103,6 +104,7 @@ struct Conn {
     bool overflowing = false;                   // dropping samples until the buffer drains to half
     bool dead = false;                          // closed or broken: queue nothing more
     bool flush_queued = false;                  // in Impl::to_flush (handed to the server thread)
+    bool held = false;  // in Impl::held: its WATCH batch_ms is running before the write
 
     // Server thread only.
     std::string in;           // received bytes not yet forming a line
@@ -163,6 +165,10 @@ struct Server::Impl {
     // when the batch's first line for them was queued; end_batch writes each once.
     bool batching = false;
     std::vector<std::shared_ptr<Conn>> batch_written;
+    // Under flush_mu: clients holding lines for their WATCH batch_ms, by write deadline, and
+    // when the server thread will next wake by itself (a hold due earlier must wake it).
+    std::multimap<Clock::time_point, std::weak_ptr<Conn>> held;
+    Clock::time_point planned_wake = Clock::time_point::max();
     // Clients whose handle_later reply was sent: the server thread reads on (same eventfd).
     std::vector<std::weak_ptr<Conn>> resumed;
 
@@ -178,8 +184,12 @@ struct Server::Impl {
 
     void open_socket();
     void loop();
-    int wait_timeout_ms() const;
+    int wait_timeout_ms();
     void on_timeouts();
+    // A client whose WATCH has batch_ms starts holding lines; true when the server thread
+    // must be woken to honour its deadline.
+    bool hold(const std::shared_ptr<Conn>& cp);
+    void write_held(Clock::time_point now);
     void accept_all();
     bool refuse_for_want_of_fds();
     void pause_listener(int err);
@@ -270,11 +280,17 @@ void Server::Impl::loop() {
     }
 }
 
-// Until the first request deadline or the paused listener's retry; -1 (forever) when neither.
-int Server::Impl::wait_timeout_ms() const {
+// Until the first request deadline, the paused listener's retry or the first held client's
+// write; -1 (forever) when none.
+int Server::Impl::wait_timeout_ms() {
     std::optional<Clock::time_point> next;
     if (!awaiting.empty()) next = awaiting.front()->request_deadline;
     if (listener_paused) next = next ? std::min(*next, listener_retry) : listener_retry;
+    {
+        std::lock_guard fl(flush_mu);
+        if (!held.empty()) next = next ? std::min(*next, held.begin()->first) : held.begin()->first;
+        planned_wake = next.value_or(Clock::time_point::max());
+    }
     if (!next) return -1;
     // Rounded up: waking a little early would only make a zero timeout, a spin.
     const auto ms = std::chrono::ceil<std::chrono::milliseconds>(*next - Clock::now()).count();
@@ -291,6 +307,33 @@ void Server::Impl::on_timeouts() {
                        " s of connecting");
     }
     if (listener_paused && listener_retry <= now) resume_listener();
+    write_held(now);
+}
+
+bool Server::Impl::hold(const std::shared_ptr<Conn>& cp) {
+    cp->held = true;
+    const auto due =
+        Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                           std::chrono::duration<double, std::milli>(cp->spec.batch_ms));
+    std::lock_guard fl(flush_mu);  // order: client mutex, then flush_mu
+    held.emplace(due, cp);
+    return due < planned_wake;
+}
+
+void Server::Impl::write_held(Clock::time_point now) {
+    std::vector<std::shared_ptr<Conn>> due;
+    {
+        std::lock_guard fl(flush_mu);
+        auto end = held.upper_bound(now);
+        for (auto it = held.begin(); it != end; ++it)
+            if (auto c = it->second.lock()) due.push_back(std::move(c));
+        held.erase(held.begin(), end);
+    }
+    for (const auto& c : due) {
+        std::lock_guard lk(c->mu);
+        c->held = false;
+        flush_locked(*c);
+    }
 }
 
 // ---- accepting ---------------------------------------------------------------------------
@@ -670,9 +713,9 @@ void Server::Impl::resume_answered() {
 void Server::Impl::flush_locked(Conn& c) {
     for (;;) {
         while (c.pending() > 0 && !c.dead) {
+            ++n.sends;  // before: whoever reads the data sees the count already
             const ssize_t k =
                 send(c.fd, c.out.data() + c.out_off, c.pending(), MSG_NOSIGNAL | MSG_DONTWAIT);
-            ++n.sends;
             if (k > 0) {
                 c.out_off += static_cast<std::size_t>(k);
                 continue;
@@ -714,7 +757,7 @@ void Server::Impl::reply(Conn& c, const std::string& lines) {
         if (c.pending() + lines.size() <= 2 * opt.client_buffer_bytes) {
             const bool was_empty = c.pending() == 0;
             c.out += lines;
-            if (was_empty) flush_locked(c);
+            if (was_empty || c.held) flush_locked(c);  // a reply is not held for batch_ms
             return;
         }
     }
@@ -725,7 +768,8 @@ void Server::Impl::on_writable(Conn& c) {
     bool resume = false;
     {
         std::lock_guard lk(c.mu);
-        flush_locked(c);
+        // A held client's lines all wait for its batch_ms (nothing of them was sent yet).
+        if (!c.held) flush_locked(c);
         resume = c.input_paused && c.pending() <= opt.client_buffer_bytes;
     }
     if (resume) {
@@ -896,7 +940,9 @@ void Server::publish(const SampleReport& r, double device_rate_hz) {
             ++m.n.lines_sent;
         }
         if (!was_empty) continue;  // a write is pending already (or this batch's end does)
-        if (m.batching)
+        if (c.spec.batch_ms > 0) {
+            if (!c.held) queued = m.hold(cp) || queued;
+        } else if (m.batching)
             m.batch_written.push_back(cp);
         else
             queued = m.start_write(cp, direct_left) || queued;
@@ -949,7 +995,7 @@ void Server::broadcast(const std::string& line) {
         }
         const bool was_empty = c.pending() == 0;
         c.out += line;
-        if (was_empty) m.flush_locked(c);
+        if (was_empty || c.held) m.flush_locked(c);  // events are not held for batch_ms
     }
 }
 

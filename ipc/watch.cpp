@@ -9,6 +9,7 @@ namespace {
 constexpr double kMinRate = 1e-3;  // one line per ~17 min; below it the echo would read 0
 constexpr double kMaxRate = 1e6;
 constexpr double kMaxDecimate = 1e6;
+constexpr double kMaxBatchMs = 1000;  // longer would look like a stalled daemon
 
 // The numeric value of j if it is a JSON number (not a string "10", not a bool).
 std::optional<double> as_number(const nlohmann::json& j) {
@@ -84,13 +85,19 @@ std::variant<WatchSpec, std::string> apply_watch(
             }
             w.decimate = static_cast<std::uint32_t>(*d);
             w.rate_hz = 0;
+        } else if (key == "batch_ms") {
+            const auto b = as_number(value);
+            if (!b || !(*b >= 0) || *b > kMaxBatchMs)
+                return "WATCH: \"batch_ms\" must be a number of ms in [0, 1000], got " +
+                       value.dump();
+            w.batch_ms = *b;
         } else if (key == "class") {
             // gpsd clients echo the WATCH object back with its class; accept that one value.
             if (value != "WATCH") return "WATCH: \"class\" must be \"WATCH\" if given";
         } else {
             return "WATCH: unknown key \"" + key +
                    "\" (known: enable, device, raw, corrected, attitude, bias, lin_acc, rate, "
-                   "decimate)";
+                   "decimate, batch_ms)";
         }
     }
     if (!w.device.empty() && device_known && !device_known(w.device)) {
@@ -121,6 +128,10 @@ std::string encode_watch(const WatchSpec& w) {
         append_json_number(out, w.rate_hz);
     } else {
         out += ",\"decimate\":" + std::to_string(w.decimate);
+    }
+    if (w.batch_ms > 0) {
+        out += ",\"batch_ms\":";
+        append_json_number(out, w.batch_ms);
     }
     out += "}\n";
     return out;

@@ -24,6 +24,9 @@ struct WatchSpec {
     bool lin_acc = false;        ///< the corrected IMU line carries lin_acc_x..z
     double rate_hz = 0;          ///< at most this many samples/s per device; 0 = every sample
     std::uint32_t decimate = 1;  ///< every N-th sample (used when rate_hz == 0); >= 1
+    /// Hold this client's lines up to this long and send them together [ms], 0..1000; 0 =
+    /// each as soon as it is published. For the many clients that need no per-sample latency.
+    double batch_ms = 0;
     /// Flags a dialect keeps for its WATCH reply and the server does not read (gpsd's "json",
     /// "nmea", ...: ipc/gpsd/gpsd_dialect.cpp).
     std::uint32_t dialect_flags = 0;
@@ -37,13 +40,14 @@ struct WatchSpec {
 
 /// Applies WATCH arguments to `current` (gpsd semantics: keys not given keep their value) and
 /// validates them: types, unknown keys, 0 < rate <= 1e6, 1 <= decimate <= 1e6, rate and
-/// decimate exclusive (giving one clears the other), and the device against `device_known`
-/// (when given). Returns the new spec or an error message naming the offending key.
+/// decimate exclusive (giving one clears the other), 0 <= batch_ms <= 1000, and the device against
+/// `device_known` (when given). Returns the new spec or an error message naming the offending key.
 std::variant<WatchSpec, std::string> apply_watch(
     const nlohmann::json& args, const WatchSpec& current,
     const std::function<bool(const std::string&)>& device_known = {});
 
-/// The WATCH object in force, every key filled in (lin_acc only when true), as one line.
+/// The WATCH object in force, every key filled in (lin_acc only when true, batch_ms only when
+/// set), as one line.
 std::string encode_watch(const WatchSpec& w);
 
 /// The decimation factor for a device running at `device_rate_hz` (<= 0: unknown → 1).

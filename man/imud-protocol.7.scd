@@ -191,6 +191,12 @@ their current value (the initial values are in the *Default* column), so
 :  -
 :  1
 :  every N-th sample, N in [1, 1e6]
+|  batch_ms
+:  No
+:  number
+:  ms
+:  0
+:  hold this client's sample lines up to this long and send them together, in [0, 1000]; 0 = each line as soon as its sample is processed. Replies and *DEVICE* events are never held
 |  class
 :  No
 :  string
@@ -207,8 +213,14 @@ N, see the same samples. An unknown device, an unknown attribute, a wrong type
 (*"rate":"10"*) or a value out of range is an *ERROR* and leaves the watch as it
 was.
 
+*batch_ms* is for the many clients that need no per-sample latency (a logger, a
+dashboard): with *"batch_ms":100* a client at 1000 Hz gets 100 samples in one
+write every 100 ms instead of 1000 writes a second, which costs imud (and the
+client) far less. Samples keep their own *t_ns*.
+
 Reply: the *WATCH* object now in force, with every attribute (*device* only
-when set; *lin_acc* only when true; *rate* or *decimate*), followed by a
+when set; *lin_acc* only when true; *rate* or *decimate*; *batch_ms* only when
+not 0), followed by a
 *DEVICES* object.
 
 ```

@@ -114,6 +114,38 @@ TEST_P(ServerWriteMode, ABatchIsWrittenOncePerClient) {
     EXPECT_EQ(counter("lines_sent"), 20u);
 }
 
+// WATCH batch_ms: the lines wait for the client's window, then go in one send.
+TEST_F(ServerTest, ABatchMsClientGetsItsLinesTogetherAfterItsWindow) {
+    start();
+    auto c =
+        watcher(R"({"enable":true,"raw":true,"corrected":false,"attitude":false,"batch_ms":300})");
+    c->request("?VERSION;", "VERSION");
+    const auto sends0 = counter("sends");
+    const auto t0 = std::chrono::steady_clock::now();
+    for (std::uint64_t seq = 0; seq < 20; ++seq) server->publish(sample("imu0", seq), 1000);
+    EXPECT_FALSE(c->read(100ms).has_value()) << "sent before its 300 ms window";
+    for (std::uint64_t seq = 0; seq < 20; ++seq) {
+        auto j = c->read(3000ms);
+        ASSERT_TRUE(j) << "seq " << seq;
+        EXPECT_EQ(j->at("seq").get<std::uint64_t>(), seq);
+    }
+    EXPECT_GE(std::chrono::steady_clock::now() - t0, 300ms);
+    EXPECT_EQ(counter("sends") - sends0, 1u) << "20 samples, one send";
+    // A request is answered at once, with what was held before it.
+    server->publish(sample("imu0", 20), 1000);
+    EXPECT_EQ(c->request("?VERSION;", "VERSION").at("class"), "VERSION");
+}
+
+TEST_F(ServerTest, WatchBatchMsIsCheckedAndEchoed) {
+    start();
+    auto c = connect();
+    EXPECT_THROW(c->request(R"(?WATCH={"batch_ms":-1})", "WATCH"), Refused);
+    EXPECT_THROW(c->request(R"(?WATCH={"batch_ms":5000})", "WATCH"), Refused);
+    EXPECT_THROW(c->request(R"(?WATCH={"batch_ms":"10"})", "WATCH"), Refused);
+    EXPECT_EQ(c->request(R"(?WATCH={"batch_ms":10})", "WATCH").at("batch_ms"), 10.0);
+    EXPECT_FALSE(c->request(R"(?WATCH={"batch_ms":0})", "WATCH").contains("batch_ms"));
+}
+
 TEST_F(ServerTest, NobodyWatchingMeansNothingEncoded) {
     start();
     auto idle = connect();  // connected but not watching
