@@ -413,7 +413,8 @@ class Client:
 
     def watch(self, device: Optional[str] = None, streams: Iterable[str] = ("attitude",),
               rate: Optional[float] = None, decimate: Optional[int] = None,
-              timeout: Timeout = _CLIENT_TIMEOUT, lin_acc: bool = False) -> "Watch":
+              timeout: Timeout = _CLIENT_TIMEOUT, lin_acc: bool = False,
+              batch_ms: float = 0) -> "Watch":
         """Starts streaming (``?WATCH``) and returns the :class:`Watch`, an iterator of the
         objects that arrive.
 
@@ -424,7 +425,9 @@ class Client:
         (Hz); ``decimate``: every N-th sample; neither: every sample. ``timeout``: how long
         the iterator waits for each object before raising :class:`imud.TimeoutError`
         (default: the client's; ``None``: forever). ``lin_acc``: the corrected IMU objects
-        also carry ``lin_acc_x/y/z`` (m/s², gravity removed, East-North-Up).
+        also carry ``lin_acc_x/y/z`` (m/s², gravity removed, East-North-Up). ``batch_ms``: the
+        daemon holds this connection's objects up to that long (0 to 1000 ms) and sends them
+        together, far cheaper at high rates when per-sample latency does not matter.
 
         Each call replaces the watch of this connection completely (the protocol keeps
         attributes not given; this method gives them all). Objects of an earlier watch that
@@ -440,6 +443,11 @@ class Client:
         for s in STREAMS:
             args[s] = s in wanted
         args["lin_acc"] = bool(lin_acc)
+        # Given when set, and once more as 0 to clear it (a daemon older than batch_ms
+        # refuses the key: leave it out for those who do not use it).
+        if batch_ms or getattr(self, "_batched", False):
+            args["batch_ms"] = batch_ms
+        self._batched = bool(batch_ms)
         if rate is not None:
             args["rate"] = rate
         if decimate is not None:

@@ -263,6 +263,16 @@ class DaemonClientTest(DaemonTest):
         for o in first(w, 5, is_stream):
             self.assertNotIn("lin_acc_z", o)
 
+    def test_watch_batch_ms_keeps_every_sample_in_order(self):
+        d = self.daemon(devices=[SIM])
+        c = self.client(d)
+        w = c.watch(streams=["raw"], batch_ms=50)
+        self.assertEqual(w.settings["batch_ms"], 50)
+        objs = first(w, 40, is_stream)
+        self.assertEqual([b["seq"] - a["seq"] for a, b in zip(objs, objs[1:])], [1] * 39)
+        w = c.watch(streams=["raw"])  # a new watch without batch_ms clears it
+        self.assertNotIn("batch_ms", w.settings)
+
     def test_watch_all_streams_and_a_new_watch_replaces_the_old(self):
         d = self.daemon(devices=[SIM])
         c = self.client(d)
