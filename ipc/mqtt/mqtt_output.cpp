@@ -20,6 +20,8 @@
 #include <mosquitto.h>
 #include <nlohmann/json.hpp>
 
+#include "ipc/mqtt/mosquitto_loader.hpp"
+
 namespace imud::ipc::mqtt {
 
 namespace {
@@ -74,8 +76,9 @@ public:
         std::call_once(mqtt_lib_once, [] { mosquitto_lib_init(); });
         mosq_ = mosquitto_new(o_.client_id.empty() ? nullptr : o_.client_id.c_str(), true, this);
         if (!mosq_)
-            throw std::runtime_error(std::string("cannot create the MQTT client: ") +
-                                     std::strerror(errno));
+            throw std::runtime_error(
+                std::string("cannot create the MQTT client: ") +
+                (*mosquitto_load_error() ? mosquitto_load_error() : std::strerror(errno)));
         check(mosquitto_int_option(mosq_, MOSQ_OPT_PROTOCOL_VERSION, MQTT_PROTOCOL_V311),
               "protocol version");
         if (!o_.username.empty() || !o_.password.empty())
