@@ -230,7 +230,8 @@ void print_report(const Options& o, Measurement& m, const imud::bench::FloorResu
 int run(int argc, char** argv) {
     Options o;
     CLI::App app{"ipc_bench: latency, loss, CPU and memory of a real imud serving N clients"};
-    app.add_option("--clients", o.clients, "socket clients")->check(CLI::Range(1, 4096));
+    app.add_option("--clients", o.clients, "socket clients (0: the idle daemon's CPU and RSS)")
+        ->check(CLI::Range(0, 4096));
     app.add_option("--rate", o.rate, "sim: sample rate [Hz]")->check(CLI::Range(1.0, 8000.0));
     app.add_option("--seconds", o.seconds, "measured time [s]")->check(CLI::Range(1.0, 3600.0));
     app.add_option("--warmup", o.warmup, "unmeasured start [s]");
@@ -263,8 +264,9 @@ int run(int argc, char** argv) {
     if (m.served < o.clients)
         std::cerr << "ipc_bench: only " << m.served << " of " << o.clients << " clients got data\n";
     imud::bench::FloorResult floor;
-    if (o.floor) floor = imud::bench::run_fanout_floor(o.clients, o.rate, o.seconds);
-    print_report(o, m, o.floor ? &floor : nullptr);
+    const bool with_floor = o.floor && o.clients > 0;  // no clients, no fan-out to compare
+    if (with_floor) floor = imud::bench::run_fanout_floor(o.clients, o.rate, o.seconds);
+    print_report(o, m, with_floor ? &floor : nullptr);
     return 0;
 }
 
