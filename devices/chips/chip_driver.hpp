@@ -13,6 +13,7 @@
 #include "devices/control.hpp"
 #include "devices/regbus/register_bus.hpp"
 #include "devices/sample.hpp"
+#include "devices/self_test.hpp"
 
 namespace imud::chips {
 
@@ -57,6 +58,11 @@ public:
     /// What an earlier run's saved_state() returned, given before probe() (which applies it).
     /// Text the chip does not recognise is ignored.
     virtual void restore_state(const std::string& /*state*/) {}
+
+    /// Runs the chip's own self-test after probe() (it takes a second or so), then configures
+    /// the chip as before and empties its FIFO, so read() goes on. Throws DeviceError when the
+    /// chip has none (the default), bus::BusError when the bus fails meanwhile.
+    virtual SelfTestResult self_test();
 
 protected:
     ChipDriver() = default;

@@ -1,6 +1,7 @@
 #include "tests/chip_models/invensense_icm20948_model.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <numbers>
 
 #include "devices/units.hpp"
@@ -73,6 +74,8 @@ std::uint8_t Icm20948Model::read(std::uint8_t reg) {
     if (reg == kBankSel) return static_cast<std::uint8_t>(bank_ << 4);
     auto& r = regs_[bank_];
     if (reg >= 0x80) return 0;
+    if (bank_ == 1 && reg >= 0x02 && reg <= 0x04) return st_codes[3 + reg - 0x02];  // OTP
+    if (bank_ == 1 && reg >= 0x0e && reg <= 0x10) return st_codes[reg - 0x0e];
     if (bank_ != 0) return r[reg];
     switch (reg) {
         case kPwrMgmt1:
@@ -178,6 +181,15 @@ void Icm20948Model::push_fifo(std::uint8_t b) {
     fifo_.push_back(b);
 }
 
+double Icm20948Model::st_force(std::size_t axis, bool gyro) const {
+    const std::uint8_t en =
+        gyro ? regs_[2][0x02] & (0x20 >> axis) : regs_[2][0x15] & (0x10 >> axis);
+    const std::size_t k = gyro ? 3 + axis : axis;
+    if (!en || st_codes[k] == 0) return 0;
+    return 2620.0 * std::pow(1.01, st_codes[k] - 1.0) / (gyro ? kGyroLsb[0] : kAccelLsb[0]) *
+           st_gain[k];
+}
+
 void Icm20948Model::sample(const Vec3d& gyr, const Vec3d& acc, double temp_c) {
     ++samples;
     auto& b0 = regs_[0];
@@ -185,8 +197,10 @@ void Icm20948Model::sample(const Vec3d& gyr, const Vec3d& acc, double temp_c) {
     const double alsb = kAccelLsb[(regs_[2][kAccelConfig] >> 1) & 3];
     const double glsb = kGyroLsb[(regs_[2][kGyroConfig1] >> 1) & 3];
     for (std::size_t i = 0; i < 3; ++i) {
-        put_be16(&b0[kAccel + 2 * i], quantize(acc[i] / kStandardGravity, alsb));
-        put_be16(&b0[kAccel + 6 + 2 * i], quantize(gyr[i] * 180.0 / std::numbers::pi, glsb));
+        put_be16(&b0[kAccel + 2 * i],
+                 quantize(acc[i] / kStandardGravity + st_force(i, false), alsb));
+        put_be16(&b0[kAccel + 6 + 2 * i],
+                 quantize(gyr[i] * 180.0 / std::numbers::pi + st_force(i, true), glsb));
     }
     // TEMP_OUT, with RoomTemp_Offset taken as 21 LSB: T = (TEMP_OUT - 21)/333.87 + 21.
     put_be16(&b0[kAccel + 12], quantize((temp_c - 21.0) + 21.0 / 333.87, 333.87));

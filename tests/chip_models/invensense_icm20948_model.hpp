@@ -6,6 +6,9 @@
 // FIFO_COUNTH latching, FIFO_R_W pops, FIFO_RST, stream or snapshot FIFO_MODE, INT_STATUS_2
 // overflow), INT_STATUS_1.RAW_DATA_0_RDY cleared by reading, and the AK09916 on the aux bus
 // through the bypass or the I2C master (bank 3 SLV0 each sample, SLV4 at once).
+// Self-test: factory codes in bank 1 (SELF_TEST_X/Y/Z_GYRO 0x02-0x04, _ACCEL 0x0e-0x10) and the
+// force of bank 2's GYRO_CONFIG_2 [5:3] and ACCEL_CONFIG_2 [4:2], adding the factory response
+// 2620·1.01^(code−1) LSB at ±250 dps / ±2 g times `st_gain`, as InvMpuModel does.
 // The accel divider is assumed equal to the gyro divider (the driver sets both); a model
 // with independent rates would interleave the FIFO differently.
 #pragma once
@@ -48,11 +51,15 @@ public:
     AxisMap ak_map{{0, 1, 2}, {1, -1, -1}};
     int reset_busy_reads = 2;
     std::uint64_t samples = 0;
+    /// Factory self-test codes, accel x y z then gyro x y z, and the response over the factory one.
+    std::array<std::uint8_t, 6> st_codes{110, 115, 120, 160, 150, 155};
+    std::array<double, 6> st_gain{1, 1, 1, 1, 1, 1};
     std::uint64_t bank_writes = 0;  ///< REG_BANK_SEL writes seen
 
 private:
     class BypassPort;
     void hard_reset();
+    double st_force(std::size_t axis, bool gyro) const;  // g or dps
     void sample(const Vec3d& gyr, const Vec3d& acc, double temp_c);
     void push_fifo(std::uint8_t b);
     void run_slv4();

@@ -113,8 +113,28 @@ std::uint8_t InvMpuModel::read(std::uint8_t reg) {
                 fifo_.pop_front();
             }
             return last_pop_;
-        default: return regs_[reg];
+        default:
+            if (chip_ != InvMpuModelChip::mpu6050) {  // the factory codes (OTP)
+                if (reg <= 0x02) return st_codes[3 + reg];
+                if (reg >= 0x0d && reg <= 0x0f) return st_codes[reg - 0x0d];
+            }
+            return regs_[reg];
     }
+}
+
+// The self-test force of GYRO_CONFIG / ACCEL_CONFIG [7:5], in g or dps: the factory response
+// of the stored code (at full-scale code 0) times st_gain.
+Vec3d InvMpuModel::st_force(std::uint8_t config, std::size_t first, double lsb_at_fs0) const {
+    Vec3d f{};
+    if (chip_ == InvMpuModelChip::mpu6050) return f;
+    for (std::size_t i = 0; i < 3; ++i) {
+        if (!(config & (0x80 >> i))) continue;
+        const std::uint8_t code = st_codes[first + i];
+        const double zero = first == 0 ? st_zero_accel_mg / 1000.0 : st_zero_gyro_dps;
+        const double otp = code ? 2620.0 * std::pow(1.01, code - 1.0) / lsb_at_fs0 : zero;
+        f[i] = otp * st_gain[first + i];
+    }
+    return f;
 }
 
 void InvMpuModel::write(std::uint8_t reg, std::uint8_t value) {
@@ -222,9 +242,11 @@ void InvMpuModel::sample(const Vec3d& gyr, const Vec3d& acc, double temp_c) {
     std::uint8_t* d = &regs_[kAccelXoutH];
     const double alsb = kAccelLsb[(regs_[kAccelConfig] >> 3) & 3];
     const double glsb = kGyroLsb[(regs_[kGyroConfig] >> 3) & 3];
+    const Vec3d acc_st = st_force(regs_[kAccelConfig], 0, kAccelLsb[0]);
+    const Vec3d gyr_st = st_force(regs_[kGyroConfig], 3, kGyroLsb[0]);
     for (std::size_t i = 0; i < 3; ++i) {
-        put_be16(d + 2 * i, quantize(acc[i] / kStandardGravity, alsb));
-        put_be16(d + 8 + 2 * i, quantize(gyr[i] * 180.0 / std::numbers::pi, glsb));
+        put_be16(d + 2 * i, quantize(acc[i] / kStandardGravity + acc_st[i], alsb));
+        put_be16(d + 8 + 2 * i, quantize(gyr[i] * 180.0 / std::numbers::pi + gyr_st[i], glsb));
     }
     const std::int16_t t = chip_ == InvMpuModelChip::mpu6050 ? quantize(temp_c - 36.53, 340.0)
                                                              : quantize(temp_c - 21.0, 333.87);

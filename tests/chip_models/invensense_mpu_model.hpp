@@ -9,8 +9,11 @@
 // INT_STATUS cleared by reading, and the aux I2C bus: the bypass (INT_PIN_CFG.BYPASS_EN with
 // USER_CTRL.I2C_MST_EN clear, register 55) and the I2C master (SLV0 read each sample into
 // EXT_SENS_DATA and the FIFO; SLV4 single-byte transfers, done at once rather than in the next
-// sample cycle, with I2C_MST_STATUS.SLV4_DONE / SLV4_NACK). Self-test, motion detection, FSYNC and
-// SLV1..3 are not modelled.
+// sample cycle, with I2C_MST_STATUS.SLV4_DONE / SLV4_NACK), and the 6500/9250 self-test: factory
+// codes in SELF_TEST_X/Y/Z_GYRO (0-2) and _ACCEL (13-15), kept through a reset, and the force of
+// GYRO_CONFIG / ACCEL_CONFIG [7:5] adding the factory response 2620·1.01^(code−1) LSB at ±250 dps
+// / ±2 g (AN-MPU-6500A-02) times `st_gain` per axis (1: a healthy chip; 0.3 or 2: a failing one).
+// Motion detection, FSYNC and SLV1..3 are not modelled.
 #pragma once
 
 #include <array>
@@ -58,6 +61,12 @@ public:
 
     int reset_busy_reads = 2;
     std::uint64_t samples = 0;
+    /// Factory self-test codes, accel x y z then gyro x y z (6500/9250; read back at 13-15, 0-2).
+    std::array<std::uint8_t, 6> st_codes{120, 125, 130, 170, 180, 165};
+    /// Self-test response over the factory one, accel x y z then gyro x y z.
+    std::array<double, 6> st_gain{1, 1, 1, 1, 1, 1};
+    /// The response of an axis whose code is 0 [mg for accel, dps for gyro].
+    double st_zero_accel_mg = 450, st_zero_gyro_dps = 100;
 
 private:
     class BypassPort;
@@ -67,6 +76,7 @@ private:
     };
 
     void hard_reset();
+    Vec3d st_force(std::uint8_t config, std::size_t first, double lsb_at_fs0) const;
     void sample(const Vec3d& gyr, const Vec3d& acc, double temp_c);
     void run_slv0();
     void run_slv4();

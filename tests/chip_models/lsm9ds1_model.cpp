@@ -154,9 +154,13 @@ void Lsm9ds1AgModel::advance(double dt_s, const Vec3d& gyr, const Vec3d& acc, do
         Level lv{};
         const double gl = lsm9ds1_gyro_lsb(regs_[r::kCtrlReg1G]);
         const double al = lsm9ds1_accel_lsb(regs_[r::kCtrlReg6Xl]);
+        const bool st_g = regs_[r::kCtrlReg10] & r::kCtrl10StG;
+        const bool st_xl = regs_[r::kCtrlReg10] & r::kCtrl10StXl;
         for (std::size_t i = 0; i < 3; ++i) {
-            if (gyro_on) put_le16(&lv[2 * i], quantise(gyr[i], gl));
-            put_le16(&lv[6 + 2 * i], quantise(acc[i], al));
+            const double g = gyr[i] + (st_g ? st_gyro_dps[i] * std::numbers::pi / 180.0 : 0);
+            const double a = acc[i] + (st_xl ? st_accel_mg[i] * 1e-3 * kStandardGravity : 0);
+            if (gyro_on) put_le16(&lv[2 * i], quantise(g, gl));
+            put_le16(&lv[6 + 2 * i], quantise(a, al));
         }
         put_le16(&regs_[r::kOutTempL], quantise(temp_c - r::kTempOffsetC, 1.0 / r::kTempLsbPerC));
         regs_[r::kStatusReg] |= static_cast<std::uint8_t>(r::kStatusTda | r::kStatusXlda |

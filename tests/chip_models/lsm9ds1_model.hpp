@@ -12,8 +12,11 @@
 //
 // One FIFO level is a gyro set and an accel set. The output registers show the oldest level;
 // reading OUT_Z_H_XL (0x2d), the last byte of the level, moves the FIFO on: the reading order
-// gyro then accel that ST's and others' drivers use. Not modelled: interrupts, activity/
-// inactivity, self-test, BLE (big-endian data), the magnetometer's offset registers.
+// gyro then accel that ST's and others' drivers use. The accelerometer and gyroscope self-test
+// (CTRL_REG10 ST_XL, ST_G) adds `st_accel_mg` / `st_gyro_dps` per axis to the output (inside
+// ST's limits by default; set one outside to play a failing chip). Not modelled: interrupts,
+// activity/inactivity, the magnetometer self-test, BLE (big-endian data), the magnetometer's
+// offset registers.
 #pragma once
 
 #include <array>
@@ -45,7 +48,11 @@ public:
     double odr_hz() const;
 
     std::uint8_t who_am_i = 0x68;
-    std::uint64_t sets_produced = 0;  ///< output sets the sensors made since construction
+    std::uint64_t sets_produced = 0;
+    /// The self-test force per axis [mg] and [dps] (ST's limits: 70..1500 mg, 200..800 dps).
+    std::array<double, 3> st_accel_mg{600, 550, 700};
+    std::array<double, 3> st_gyro_dps{400, 450,
+                                      420};  ///< output sets the sensors made since construction
 
 private:
     using Level = std::array<std::uint8_t, 12>;  // OUT_X_L_G..OUT_Z_H_G, OUT_X_L_XL..OUT_Z_H_XL

@@ -10,6 +10,7 @@
 // Units: acc m/s², gyr rad/s, mag µT, temp °C (T = (TEMP_OUT - 21)/333.87 + 21).
 #pragma once
 
+#include <array>
 #include <memory>
 #include <string>
 #include <vector>
@@ -38,6 +39,9 @@ public:
     ControlValue get_control(const std::string& name) const override;
     void set_control(const std::string& name, const ControlValue& value) override;
     std::map<std::string, std::uint64_t> stats() const override;
+    /// AN-MPU-6500A-02's method with the bank-1 factory codes (inv_selftest.hpp;
+    /// icm20948_selftest.cpp).
+    SelfTestResult self_test() override;
 
     MagPath mag_path() const { return mag_path_; }
     std::size_t record_size() const { return record_size_; }
@@ -59,6 +63,7 @@ private:
     void start_fifo();
     void reset_fifo();
     void write_user_ctrl();
+    bool st_read(std::array<std::int16_t, 6>& v);  // one self-test set, when RAW_DATA_0_RDY
     Sample decode_record(const std::uint8_t* rec);
     void poll_aux_mag(std::vector<Sample>& out, std::size_t first_new);
     ChipReadResult read_fifo(std::vector<Sample>& out);

@@ -164,6 +164,24 @@ public:
 
     std::vector<std::string> take_warnings() override { return std::exchange(warnings_, {}); }
 
+    /// The probe's self-test (self_test=1) at run time: measured, judged per axis, then the
+    /// configuration again and an empty FIFO.
+    SelfTestResult self_test() override {
+        StRun st;
+        try {
+            wr(0, ic::kFifoConfig, ic::kFifoModeBypass);  // nothing piles up meanwhile
+            st = st_measure();
+        } catch (const DeviceError&) {
+            wr(0, ic::kSelfTestConfig, 0);
+            resume_streaming();
+            throw;
+        }
+        resume_streaming();
+        const auto r = ic::self_test_result(model(), st.off, st.on, st.acode, st.gcode);
+        self_test_result_ = r.passed() ? 1 : 2;
+        return r;
+    }
+
 private:
     static constexpr std::size_t kDefOdr = 3;     // 100 Hz
     static constexpr std::size_t kDefAccel = 1;   // ±4 g
@@ -295,7 +313,32 @@ private:
     /// TDK's self-test: gyro at ±250 dps, accel at ±2 g, 1 kHz, UI filter ODR/10; the mean output
     /// with and without the self-test force, against the factory response of the ST codes in
     /// banks 1 and 2. Leaves the sensors off; the normal configuration follows.
+    struct StRun {
+        ic::StMeans off, on;
+        std::array<std::uint8_t, 3> gcode, acode;
+    };
+
     void run_self_test() {
+        const StRun st = st_measure();
+        const std::string why = ic::self_test_verdict(st.off, st.on, st.acode, st.gcode);
+        self_test_result_ = why.empty() ? 1 : 2;
+        if (!why.empty())
+            throw DeviceError(bus_->name() + ": " + model() + ": self-test failed:" + why);
+    }
+
+    /// The probe's tail after the self-test: configuration, FIFO, sensors on.
+    void resume_streaming() {
+        write_config();
+        write_aaf();
+        wr(0, ic::kFifoConfig1, ic::kFifo1TempEn | ic::kFifo1GyroEn | ic::kFifo1AccelEn);
+        wr(0, ic::kFifoConfig, fifo_ ? ic::kFifoModeStream : ic::kFifoModeBypass);
+        flush_fifo();
+        rd(0, ic::kIntStatus);  // a FIFO_FULL of the self-test's time is not an overflow now
+        wr(0, ic::kPwrMgmt0, ic::kPwrGyroLn | ic::kPwrAccelLn);
+        timing_.sleep(kIcmModeWait);
+    }
+
+    StRun st_measure() {
         constexpr std::uint8_t kFs250Or2g = 3 << 5, kOdr1k = 6;
         wr(0, ic::kGyroConfig0, kFs250Or2g | kOdr1k);
         wr(0, ic::kAccelConfig0, kFs250Or2g | kOdr1k);
@@ -310,15 +353,12 @@ private:
         wr(0, ic::kSelfTestConfig, 0);
         wr(0, ic::kPwrMgmt0, 0);
         timing_.sleep(kIcmModeWait);
-        std::array<std::uint8_t, 3> gcode{}, acode{};
+        StRun st{off, on, {}, {}};
         select_bank(1);
-        bus_->read(ic::kB1XgStData, gcode);
+        bus_->read(ic::kB1XgStData, st.gcode);
         select_bank(2);
-        bus_->read(ic::kB2XaStData, acode);
-        const std::string why = ic::self_test_verdict(off, on, acode, gcode);
-        self_test_result_ = why.empty() ? 1 : 2;
-        if (!why.empty())
-            throw DeviceError(bus_->name() + ": " + model() + ": self-test failed:" + why);
+        bus_->read(ic::kB2XaStData, st.acode);
+        return st;
     }
 
     void flush_fifo() { wr(0, ic::kSignalPathReset, ic::kFifoFlush); }

@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <limits>
 
 #include "devices/chips/invensense/icm42688_regs.hpp"
 
@@ -49,6 +50,43 @@ std::string self_test_verdict(const StMeans& off, const StMeans& on,
             why += std::string(" gyro ") + axis[i] + " offset over 20 dps;";
     }
     return why;
+}
+
+SelfTestResult self_test_result(const std::string& chip, const StMeans& off, const StMeans& on,
+                                const std::array<std::uint8_t, 3>& accel_codes,
+                                const std::array<std::uint8_t, 3>& gyro_codes) {
+    SelfTestResult r;
+    r.chip = chip;
+    r.method =
+        "TDK's ICM-426xx self-test: response (self-test on - off, 200 samples each at ±250 dps / "
+        "±2 g) over the factory response of the bank-1/2 ST codes";
+    const double inf = std::numeric_limits<double>::infinity();  // open: not encoded
+    const char* axis[3] = {"x", "y", "z"};
+    for (std::size_t i = 0; i < 3; ++i) {
+        const double g = std::abs(on[3 + i] - off[3 + i]);
+        const std::string name = std::string("gyro_") + axis[i];
+        if (gyro_codes[i] == 0)
+            r.checks.push_back(
+                self_test_check(name, g / kStGyroLsbPerDps, kStGyroMinDps, inf, "dps"));
+        else
+            r.checks.push_back(
+                self_test_check(name, g / self_test_otp_lsb(3, gyro_codes[i]), 0.5, inf, "ratio"));
+    }
+    for (std::size_t i = 0; i < 3; ++i)
+        r.checks.push_back(self_test_check(std::string("gyro_") + axis[i] + "_offset",
+                                           std::abs(off[3 + i]) / kStGyroLsbPerDps, 0,
+                                           kStGyroMaxOffsetDps, "dps"));
+    for (std::size_t i = 0; i < 3; ++i) {
+        const double a = std::abs(on[i] - off[i]);
+        const std::string name = std::string("accel_") + axis[i];
+        if (accel_codes[i] == 0)
+            r.checks.push_back(
+                self_test_check(name, a / kStAccelLsbPerMg, kStAccelMinMg, kStAccelMaxMg, "mg"));
+        else
+            r.checks.push_back(
+                self_test_check(name, a / self_test_otp_lsb(3, accel_codes[i]), 0.5, 1.5, "ratio"));
+    }
+    return r;
 }
 
 }  // namespace imud::chips::icm426xx

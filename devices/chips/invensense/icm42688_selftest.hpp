@@ -6,6 +6,8 @@
 #include <cstdint>
 #include <string>
 
+#include "devices/self_test.hpp"
+
 namespace imud::chips::icm426xx {
 
 /// Means [LSB] of accel x y z then gyro x y z, taken at ±2 g and ±250 dps (FS code 3).
@@ -17,5 +19,11 @@ using StMeans = std::array<double, 6>;
 std::string self_test_verdict(const StMeans& off, const StMeans& on,
                               const std::array<std::uint8_t, 3>& accel_codes,
                               const std::array<std::uint8_t, 3>& gyro_codes);
+
+/// The same judgement as one check per axis (response over the factory one, or the absolute
+/// response for a code of 0, and the gyro offset at rest). Pure.
+SelfTestResult self_test_result(const std::string& chip, const StMeans& off, const StMeans& on,
+                                const std::array<std::uint8_t, 3>& accel_codes,
+                                const std::array<std::uint8_t, 3>& gyro_codes);
 
 }  // namespace imud::chips::icm426xx

@@ -15,6 +15,7 @@
 // Units: acc m/s² (g = 9.80665), gyr rad/s, mag µT, temp °C. t_ns is left for the backend.
 #pragma once
 
+#include <array>
 #include <memory>
 #include <string>
 #include <utility>
@@ -47,6 +48,8 @@ public:
     ControlValue get_control(const std::string& name) const override;
     void set_control(const std::string& name, const ControlValue& value) override;
     std::map<std::string, std::uint64_t> stats() const override;
+    /// MPU-6500 / MPU-9250: inv_selftest.hpp (inv_mpu_selftest.cpp); the MPU-6050 has none here.
+    SelfTestResult self_test() override;
     std::vector<std::string> take_warnings() override {
         return std::exchange(pending_warnings_, {});
     }
@@ -74,6 +77,7 @@ private:
     void start_fifo();
     void reset_fifo();
     void write_user_ctrl(std::uint8_t extra = 0);
+    bool st_read(std::array<std::int16_t, 6>& v);  // one self-test set, when DATA_RDY
 
     ChipReadResult read_fifo(std::vector<Sample>& out);
     ChipReadResult read_registers(std::vector<Sample>& out);

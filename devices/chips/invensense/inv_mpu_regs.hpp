@@ -7,6 +7,11 @@
 
 namespace imud::chips::inv::mpu {
 
+// MPU-6500 / MPU-9250 factory self-test codes (registers 0-2 and 13-15), one byte per axis.
+inline constexpr std::uint8_t kSelfTestXGyro = 0x00;
+inline constexpr std::uint8_t kSelfTestXAccel = 0x0d;
+/// GYRO_CONFIG / ACCEL_CONFIG [7:5]: the self-test force on x, y, z.
+inline constexpr std::uint8_t kSelfTestXyz = 0xe0;
 inline constexpr std::uint8_t kSmplrtDiv = 0x19;
 inline constexpr std::uint8_t kConfig = 0x1a;       ///< [2:0] DLPF_CFG, bit 6 FIFO_MODE (6500)
 inline constexpr std::uint8_t kGyroConfig = 0x1b;   ///< [4:3] FS_SEL

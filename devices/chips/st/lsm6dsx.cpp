@@ -95,6 +95,23 @@ public:
     }
 
     std::string model() const override { return var_->name; }
+
+    /// lsm6dsx_selftest.hpp at run time (as self_test=1 does at the probe), then the
+    /// configuration again and a re-armed FIFO.
+    SelfTestResult self_test() override {
+        sx::StMeans off{}, on{};
+        try {
+            sx::measure_self_test(*bus_, sleep_, off, on);
+        } catch (const DeviceError&) {
+            bus_->write_u8(sx::kCtrl5C, 0x00);
+            apply();
+            throw;
+        }
+        apply();
+        const SelfTestResult r = sx::self_test_result(model(), off, on);
+        self_test_result_ = r.passed() ? 1 : 2;
+        return r;
+    }
     bool has_mag() const override { return mag_.present() || (shub_ && shub_->present()); }
     double odr_hz() const override { return sx::kOdrHz[odr_]; }
 

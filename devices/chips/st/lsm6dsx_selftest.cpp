@@ -68,9 +68,34 @@ std::string self_test_verdict(const StMeans& off, const StMeans& on) {
     return why;
 }
 
+SelfTestResult self_test_result(const std::string& chip, const StMeans& off, const StMeans& on) {
+    static constexpr const char* kAxis[3] = {"x", "y", "z"};
+    SelfTestResult r;
+    r.chip = chip;
+    r.method =
+        "ST's LSM6DSO / LSM6DSOX self-test: |positive self-test on - off| of 5 samples, accel at "
+        "52 Hz ±4 g, gyro at 208 Hz ±2000 dps";
+    for (std::size_t i = 0; i < 6; ++i) {
+        const bool accel = i < 3;
+        r.checks.push_back(
+            self_test_check(std::string(accel ? "accel_" : "gyro_") + kAxis[i % 3],
+                            std::fabs(on[i] - off[i]) * (accel ? kStMgPerLsb : kStDpsPerLsb),
+                            accel ? kStAccelMinMg : kStGyroMinDps,
+                            accel ? kStAccelMaxMg : kStGyroMaxDps, accel ? "mg" : "dps"));
+    }
+    return r;
+}
+
 std::string run_self_test(bus::RegisterBus& bus,
                           const std::function<void(std::chrono::microseconds)>& sleep) {
     StMeans off{}, on{};
+    measure_self_test(bus, sleep, off, on);
+    return self_test_verdict(off, on);
+}
+
+void measure_self_test(bus::RegisterBus& bus,
+                       const std::function<void(std::chrono::microseconds)>& sleep, StMeans& off,
+                       StMeans& on) {
     bus.write_u8(kCtrl2G, 0x00);
     bus.write_u8(kCtrl1Xl, kStCtrl1Xl52Hz4g);
     auto a = st_mean(bus, kOutXLA, kStatusXlda, sleep);
@@ -92,7 +117,6 @@ std::string run_self_test(bus::RegisterBus& bus,
         off[3 + i] = a[i];
         on[3 + i] = b[i];
     }
-    return self_test_verdict(off, on);
 }
 
 }  // namespace imud::chips::lsm6dsx

@@ -11,6 +11,7 @@
 #include <string>
 
 #include "devices/regbus/register_bus.hpp"
+#include "devices/self_test.hpp"
 
 namespace imud::chips::lsm6dsx {
 
@@ -19,6 +20,14 @@ using StMeans = std::array<double, 6>;
 
 /// "" when every axis passes, else one " sensor axis response ...;" phrase per failure. Pure.
 std::string self_test_verdict(const StMeans& off, const StMeans& on);
+
+/// One check per axis, |on − off| in mg and dps against the same limits. Pure.
+SelfTestResult self_test_result(const std::string& chip, const StMeans& off, const StMeans& on);
+
+/// The procedure's means with the force `on` and `off` (what run_self_test judges).
+void measure_self_test(bus::RegisterBus& bus,
+                       const std::function<void(std::chrono::microseconds)>& sleep, StMeans& off,
+                       StMeans& on);
 
 /// Runs the procedure on `bus` (user page, BDU and IF_INC already set); `sleep` does the waits.
 /// Returns self_test_verdict(); throws DeviceError when data-ready never comes.

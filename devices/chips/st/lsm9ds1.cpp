@@ -11,6 +11,7 @@
 #include "devices/byte_order.hpp"
 #include "devices/chips/menu_index.hpp"
 #include "devices/chips/st/lsm9ds1_regs.hpp"
+#include "devices/chips/st/lsm9ds1_selftest.hpp"
 #include "devices/format_number.hpp"
 #include "devices/units.hpp"
 
@@ -71,8 +72,11 @@ bool parse_fifo(const std::map<std::string, std::string>& opts) {
 
 class Lsm9ds1 final : public ChipDriver {
 public:
-    explicit Lsm9ds1(ChipArgs args)
-        : ag_(std::move(args.bus)), open_aux_(std::move(args.open_aux)), spi_(args.spi) {
+    Lsm9ds1(ChipArgs args, std::function<void(std::chrono::microseconds)> sleep)
+        : ag_(std::move(args.bus)),
+          open_aux_(std::move(args.open_aux)),
+          spi_(args.spi),
+          sleep_(std::move(sleep)) {
         if (!ag_) throw DeviceError("lsm9ds1: no bus");
         const auto& o = args.options;
         if (spi_ && (o.count("ag_addr") || o.count("mag_addr")))
@@ -130,6 +134,19 @@ public:
     }
 
     std::string model() const override { return "lsm9ds1"; }
+
+    /// lsm9ds1_selftest.hpp on the accelerometer/gyroscope; then the configuration again.
+    SelfTestResult self_test() override {
+        try {
+            SelfTestResult r = lsm9ds1::run_lsm9ds1_self_test(*ag_, sleep_);
+            apply_ag();
+            return r;
+        } catch (const DeviceError&) {
+            ag_->write_u8(r::kCtrlReg10, 0);
+            apply_ag();
+            throw;
+        }
+    }
     bool has_mag() const override { return true; }
     double odr_hz() const override { return r::kOdrHz[cfg_.odr]; }
 
@@ -304,6 +321,7 @@ private:
     std::unique_ptr<bus::RegisterBus> mag_;
     bus::AuxBusOpener open_aux_;
     bool spi_ = false;
+    std::function<void(std::chrono::microseconds)> sleep_;
     std::uint8_t ag_addr_ = 0;  // 0: the bus the backend opened
     std::uint8_t mag_addr_ = r::kMagAddrHigh;
     bool fifo_ = true;
@@ -317,7 +335,13 @@ private:
 }  // namespace
 
 std::unique_ptr<ChipDriver> make_lsm9ds1(ChipArgs args) {
-    return std::make_unique<Lsm9ds1>(std::move(args));
+    return make_lsm9ds1(std::move(args),
+                        [](std::chrono::microseconds d) { std::this_thread::sleep_for(d); });
+}
+
+std::unique_ptr<ChipDriver> make_lsm9ds1(ChipArgs args,
+                                         std::function<void(std::chrono::microseconds)> sleep) {
+    return std::make_unique<Lsm9ds1>(std::move(args), std::move(sleep));
 }
 
 }  // namespace imud::chips

@@ -22,7 +22,9 @@
 // and the controls odr, accel_range, gyro_range, mag_range, mag_odr as initial values.
 #pragma once
 
+#include <chrono>
 #include <cstdint>
+#include <functional>
 #include <memory>
 
 #include "devices/chips/chip_driver.hpp"
@@ -47,5 +49,8 @@ inline constexpr bus::BusQuirks kLsm9ds1MagSpiQuirks{0x80, 0x40};
 /// Builds the core. Parses and checks the options (DeviceError naming the key); touches no
 /// register until probe(). Throws DeviceError when there is no magnetometer bus to open.
 std::unique_ptr<ChipDriver> make_lsm9ds1(ChipArgs args);
+/// The same with the self-test's waits done by `sleep` (tests run a model there).
+std::unique_ptr<ChipDriver> make_lsm9ds1(ChipArgs args,
+                                         std::function<void(std::chrono::microseconds)> sleep);
 
 }  // namespace imud::chips

@@ -34,6 +34,8 @@ inline constexpr std::uint8_t kOutZHXl = 0x2d;
 inline constexpr std::uint8_t kFifoCtrl = 0x2e;  ///< FMODE[7:5] FTH[4:0]
 inline constexpr std::uint8_t kFifoSrc = 0x2f;   ///< FTH bit 7, OVRN bit 6, FSS[5:0]
 
+inline constexpr std::uint8_t kCtrl10StG = 0x04;   ///< CTRL_REG10: gyro self-test
+inline constexpr std::uint8_t kCtrl10StXl = 0x01;  ///< CTRL_REG10: accelerometer self-test
 inline constexpr std::uint8_t kCtrl8Boot = 0x80;
 inline constexpr std::uint8_t kCtrl8Bdu = 0x40;
 inline constexpr std::uint8_t kCtrl8IfAddInc = 0x04;
