@@ -521,6 +521,13 @@ void DeviceManager::set_controls(const std::string& name,
     s->estimator.set_params(p);
 }
 
+void DeviceManager::self_test(const std::string& name, Device::SelfTestDone done) {
+    std::lock_guard lock(mu_);  // held only to hand the job over: the device runs it later
+    Slot* s = find_locked(name);
+    if (!s) throw std::invalid_argument("no device '" + name + "'");
+    s->device->self_test(std::move(done));
+}
+
 bool DeviceManager::reset_estimator(const std::string& name) {
     std::lock_guard lock(mu_);
     Slot* s = find_locked(name);

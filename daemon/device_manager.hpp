@@ -69,6 +69,9 @@ public:
     void set_controls(const std::string& name,
                       const std::vector<std::pair<std::string, ControlValue>>& changes);
     bool reset_estimator(const std::string& name);
+    /// Starts the device's own chip self-test (Device::self_test: `done` is called later, from
+    /// the device's thread). Throws std::invalid_argument (no such device) or DeviceError.
+    void self_test(const std::string& name, Device::SelfTestDone done);
 
     /// Saves every device's estimator state; returns the problems (reported by the caller).
     std::vector<std::string> save_all();

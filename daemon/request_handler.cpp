@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "daemon/log.hpp"
+#include "daemon/self_test_request.hpp"
 #include "devices/uri.hpp"
 #include "ipc/messages.hpp"
 
@@ -179,6 +180,7 @@ std::vector<std::string> RequestHandler::reset(const ipc::Request& r) {
 }
 
 bool RequestHandler::handle_later(const ipc::Request& r, const ipc::Peer&, ipc::Reply reply) {
+    if (r.name == "SELFTEST") return handle_self_test(devices_, r, reply);
     if (r.name != "ADD") return false;
     DeviceConfig cfg;
     try {

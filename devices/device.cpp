@@ -118,4 +118,10 @@ void Device::set_control(const std::string& name, const ControlValue& value) {
     throw DeviceError("control '" + info.name + "' cannot be set on this device");
 }
 
+void Device::self_test(SelfTestDone) {
+    throw DeviceError(info().uri +
+                      ": this device has no chip self-test (only i2c:/spi: chips "
+                      "with one: mpu6500, mpu9250, icm20948, icm42688, lsm6dsx, lsm9ds1)");
+}
+
 }  // namespace imud

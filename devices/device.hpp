@@ -12,6 +12,7 @@
 
 #include "devices/control.hpp"
 #include "devices/sample_queue.hpp"
+#include "devices/self_test.hpp"
 
 namespace imud {
 
@@ -89,6 +90,12 @@ public:
     virtual std::string saved_state() const { return {}; }
     /// The saved text of an earlier run, given before start(), which applies it.
     virtual void restore_state(const std::string& /*state*/) {}
+
+    /// Runs the chip's own self-test (i2c:/spi: chips that have one) and calls `done` once with
+    /// the result, from the device's own thread, then streams on. Returns at once; throws
+    /// DeviceError when the device has no self-test (the default) or cannot run one now.
+    using SelfTestDone = std::function<void(SelfTestResult)>;
+    virtual void self_test(SelfTestDone done);
 
 protected:
     Device() = default;

@@ -1,7 +1,11 @@
 #include "devices/busdev/bus_device.hpp"
 
+#include <sys/eventfd.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <chrono>
+#include <utility>
 
 #include "devices/mono_clock.hpp"
 #include "devices/text.hpp"
@@ -40,9 +44,13 @@ BusDevice::BusDevice(DeviceInfo info, BusLoopOptions options, ChipFactory make_c
       opts_(options),
       make_chip_(std::move(make_chip)),
       make_events_(std::move(make_events)),
+      job_fd_(::eventfd(0, EFD_CLOEXEC | EFD_NONBLOCK)),
       loop_(*this, liveness(opts_, static_cast<bool>(make_events_))) {}
 
-BusDevice::~BusDevice() { stop(); }
+BusDevice::~BusDevice() {
+    stop();
+    if (job_fd_ >= 0) ::close(job_fd_);
+}
 
 void BusDevice::probe_and_replay(chips::ChipDriver& chip) {
     chip.restore_state(saved_state());  // the newest the chip had (a reconnect), else the file's
@@ -79,7 +87,10 @@ void BusDevice::start(const DeviceContext& ctx) {
     loop_.start(ctx, join(chip_->take_warnings(), "; "));  // what the probe found odd
 }
 
-void BusDevice::stop() { loop_.stop(); }
+void BusDevice::stop() {
+    loop_.stop();
+    fail_self_test(info_.uri + ": the device was stopped before its self-test ran");
+}
 
 std::map<std::string, std::uint64_t> BusDevice::stats() const {
     std::map<std::string, std::uint64_t> s;
@@ -136,10 +147,13 @@ void BusDevice::restore_state(const std::string& state) {
 }
 
 void BusDevice::close() {
-    std::lock_guard lock(chip_mu_);
-    chip_.reset();
-    events_.reset();
-    next_poll_ns_ = 0;
+    {
+        std::lock_guard lock(chip_mu_);
+        chip_.reset();
+        events_.reset();
+        next_poll_ns_ = 0;
+    }
+    fail_self_test(info_.uri + ": the device went away before its self-test ran");
 }
 
 reader::Reopen BusDevice::reopen() {
@@ -179,8 +193,10 @@ std::string BusDevice::silent_hint() const {
 std::int64_t BusDevice::wait(std::int64_t now_ns, std::vector<int>& fds) {
     if (events_) {
         fds.push_back(events_->fd());
+        fds.push_back(job_fd_);  // last: read_once looks there first
         return reader::kNever;
     }
+    fds.push_back(job_fd_);
     double hz = opts_.poll_hz;
     if (hz <= 0) {
         std::lock_guard lock(chip_mu_);
@@ -192,9 +208,13 @@ std::int64_t BusDevice::wait(std::int64_t now_ns, std::vector<int>& fds) {
     return next_poll_ns_;
 }
 
-reader::ReadResult BusDevice::read_once(std::span<const short>, std::int64_t,
+reader::ReadResult BusDevice::read_once(std::span<const short> revents, std::int64_t,
                                         std::vector<Sample>& out) {
     try {
+        if (!revents.empty() && revents.back() != 0) {
+            run_self_test();
+            return {true, false, {}};
+        }
         std::vector<std::int64_t> events;
         if (events_) {
             // Edges that queued up while we were busy belong to samples the FIFO holds now.
@@ -247,6 +267,80 @@ void BusDevice::read_chip(std::vector<std::int64_t>& events, std::vector<Sample>
     }
     const auto times = bus_sample_times(out.size(), events, read_ns, odr > 0 ? 1e9 / odr : 0);
     for (std::size_t i = 0; i < out.size(); ++i) out[i].t_ns = times[i];
+}
+
+void BusDevice::self_test(SelfTestDone done) {
+    {
+        std::lock_guard lock(chip_mu_);
+        if (!chip_) throw DeviceError(info_.uri + ": the device is not there now; no self-test");
+    }
+    if (job_fd_ < 0) throw DeviceError(info_.uri + ": cannot hand a self-test to the reader");
+    {
+        std::lock_guard lock(job_mu_);
+        if (st_busy_) throw DeviceError(info_.uri + ": a self-test is already running");
+        pending_test_ = std::move(done);
+        st_busy_ = true;
+    }
+    const std::uint64_t one = 1;
+    if (::write(job_fd_, &one, sizeof one) < 0) {
+        // Only a counter overflow fails, and then it is readable anyway.
+    }
+}
+
+void BusDevice::fail_self_test(const std::string& why) {
+    SelfTestDone done;
+    {
+        std::lock_guard lock(job_mu_);
+        done = std::exchange(pending_test_, {});
+    }
+    if (!done) return;
+    SelfTestResult r;
+    r.chip = info_.model;
+    r.error = why;
+    finish_self_test(done, std::move(r));
+}
+
+void BusDevice::finish_self_test(const SelfTestDone& done, SelfTestResult r) {
+    {
+        std::lock_guard lock(job_mu_);
+        st_busy_ = false;  // before the reply: its client may ask again at once
+    }
+    done(std::move(r));
+}
+
+// The chip core runs the procedure (a second or so) while nothing else touches it; its
+// data-ready edges meanwhile belong to self-test samples and are dropped, and the poll clock
+// restarts, so streaming resumes as after a control change.
+void BusDevice::run_self_test() {
+    std::uint64_t n = 0;
+    if (::read(job_fd_, &n, sizeof n) < 0) {
+        // EAGAIN: woken spuriously; the pending job (if any) runs anyway.
+    }
+    SelfTestDone done;
+    {
+        std::lock_guard lock(job_mu_);
+        done = std::exchange(pending_test_, {});
+    }
+    if (!done) return;
+    SelfTestResult r;
+    try {
+        std::lock_guard lock(chip_mu_);
+        r = chip_->self_test();
+        controls_ = chip_->controls();
+    } catch (const std::exception& e) {
+        r = {};
+        r.chip = info_.model;
+        r.error = e.what();
+        if (dynamic_cast<const bus::BusError*>(&e)) {
+            finish_self_test(done, std::move(r));
+            throw;  // the bus failed: the loop closes and reconnects as after a failed read
+        }
+    }
+    if (events_)
+        while (events_->wait(std::chrono::nanoseconds(0))) {
+        }
+    next_poll_ns_ = 0;
+    finish_self_test(done, std::move(r));
 }
 
 }  // namespace imud

@@ -102,6 +102,13 @@ public:
     /// Given to the chip before every probe (start and each reconnect).
     void restore_state(const std::string& state) override;
 
+    /// Hands the chip's self-test to the reader thread (an eventfd it polls with the data-ready
+    /// line), which runs it under the chip lock between two reads, calls `done`, drops the
+    /// data-ready edges of the test and streams on. Throws DeviceError while the device is not
+    /// there or a self-test is pending. A device stopped or gone meanwhile gets `done` with an
+    /// error.
+    void self_test(SelfTestDone done) override;
+
 private:
     struct Opened {
         std::unique_ptr<chips::ChipDriver> chip;
@@ -111,6 +118,9 @@ private:
     Opened open_all();  // factory, probe, replayed controls, events; throws
     void install(Opened o);
     void read_chip(std::vector<std::int64_t>& events, std::vector<Sample>& out);
+    void run_self_test();                         // reader thread, when job_fd_ is readable
+    void fail_self_test(const std::string& why);  // the pending one, if any
+    void finish_self_test(const SelfTestDone& done, SelfTestResult r);
 
     // reader::Source: the data-ready fd or the next poll tick, one chip read, re-probe.
     std::int64_t wait(std::int64_t now_ns, std::vector<int>& fds) override;
@@ -137,6 +147,11 @@ private:
     std::string chip_state_;  // the chip's saved_state(), or the one restored
     std::atomic<std::uint64_t> reads_{0}, bus_errors_{0}, missed_{0}, overflows_{0},
         clock_mismatch_{0};
+
+    int job_fd_ = -1;    // eventfd: a self-test is waiting for the reader thread
+    std::mutex job_mu_;  // guards pending_test_, st_busy_
+    SelfTestDone pending_test_;
+    bool st_busy_ = false;  // asked for and not answered yet
 
     // reader-thread state
     std::int64_t next_poll_ns_ = 0;
