@@ -12,10 +12,11 @@ namespace imuctl {
 /// Exit codes, documented in imuctl(1).
 enum Exit : int {
     kOk = 0,
-    kUsage = 2,       ///< bad arguments (CLI11 uses 105-ish internally; we map to 2)
-    kInputError = 3,  ///< a file could not be read or parsed
-    kNoDaemon = 4,    ///< the socket could not be reached
-    kRefused = 5,     ///< the daemon answered with ERROR
+    kUsage = 2,        ///< bad arguments (CLI11 uses 105-ish internally; we map to 2)
+    kInputError = 3,   ///< a file could not be read or parsed
+    kNoDaemon = 4,     ///< the socket could not be reached
+    kRefused = 5,      ///< the daemon answered with ERROR
+    kCheckFailed = 6,  ///< selftest: a check failed
 };
 
 struct Failure : std::runtime_error {
@@ -46,5 +47,6 @@ void register_status(CLI::App& app, GlobalOptions& g);
 void register_record(CLI::App& app, GlobalOptions& g);
 void register_add_remove(CLI::App& app, GlobalOptions& g);
 void register_hotplug(CLI::App& app, GlobalOptions& g);
+void register_selftest(CLI::App& app, GlobalOptions& g);
 
 }  // namespace imuctl
