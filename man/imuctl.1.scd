@@ -15,7 +15,7 @@ imuctl - query and control the IMU daemon imud; process IMU logs offline
 # DESCRIPTION
 
 *imuctl* is the client of *imud*(8). Its online commands (*devices*, *watch*,
-*get*, *set*, *bias*, *status*, *record*, *add*, *remove*, *hotplug*) talk to the daemon
+*get*, *set*, *bias*, *status*, *record*, *add*, *remove*, *hotplug*, *selftest*) talk to the daemon
 over its Unix socket with the protocol of *imud-protocol*(7). Its offline
 commands (*process*, *evaluate*, *cut*, *calibrate-mag*, *paper-table*,
 *declination*, *allan*) need no daemon: they run the same estimator over a recorded
@@ -23,7 +23,8 @@ log, score it against a BROAD trial's optical ground truth, fit a
 magnetometer calibration, give the magnetic declination for true heading, or
 measure a still sensor's noise (Allan deviation).
 
-The commands that change the daemon (*set*, *add*, *remove*) are
+The commands that change the daemon (*set*, *add*, *remove*, and the chip
+self-test of *selftest*) are
 _privileged_: the daemon accepts them only from root, its own user and the
 members of its configured *group* (see *imud.conf*(5)).
 
@@ -257,6 +258,55 @@ idempotent: adding a device that is already open, removing one that is not,
 or removing when the daemon has already stopped prints a note and exits 0. A
 node without *IMUD_URI* exits 3; a URI the daemon refuses, or a caller
 without the privilege, exits 5.
+
+## imuctl selftest
+
+*imuctl selftest* [*--seconds* _N_] [*--out* _DIR_] [*--plot-script* _PATH_] [_DEVICE_]
+
+A hardware check of one device (default: the only device) that ends in a
+report. First the chip's own self-test, where the chip has one (*?SELFTEST*,
+privileged; the i2c: and spi: chips mpu6500, mpu9250, icm20948, icm42688,
+the LSM6DSO family and lsm9ds1, each with its datasheet's procedure and pass
+limits, see docs/devices.md); the device stops streaming for a second or two
+meanwhile. Then a still capture of _N_ seconds (default 60) of the raw stream,
+from which it measures:
+
+- the noise density per axis (gyro deg/s/sqrt(Hz), accelerometer ug/sqrt(Hz)):
+  the white noise of successive differences (rms(delta)/sqrt(2)) times the
+  square root of the sample interval, which a slow drift does not inflate;
+- the Allan deviation of the gyro (as *imuctl allan*): angle random walk N and
+  bias instability B;
+- the sample rate against the host's clock (the least-squares slope of the
+  arrival times over the sequence numbers) and its error from the nominal
+  rate in ppm;
+- the samples dropped and rejected during the capture (*?DEVICES*);
+- the temperature's mean and drift.
+
+The report starts with one *PASS*, *FAIL* or *SKIP* line per check, then the
+figures. Pass limits: the chip self-test's own; noise density at most 3 x the
+datasheet's typical value where the model is known (mpu6050, mpu6500,
+mpu9250, icm20948, icm42688; the sim's defaults for *sim:*), otherwise the
+figure only (*SKIP*); sample rate within +-1 % (10000 ppm, the parts'
+oscillator tolerance); no dropped or rejected samples; temperature drift within
++-2 degC over the capture. A device without a chip self-test gets *SKIP chip
+self-test: not available*; a self-test that could not run (permission denied,
+the device went away) is a *FAIL*. Keep the device still during the capture.
+
+*--seconds* _N_
+	Length of the still capture in seconds (default 60; at least 256 samples
+	are needed). Minutes give a better bias instability.
+
+*--out* _DIR_
+	Write _DIR_/*report.md* and _DIR_/*allan.png* (the gyro's Allan
+	deviation, through *tools/allan_plot.py* with /usr/bin/python3 and
+	matplotlib; the curve stays in _DIR_/*allan.csv*). Without it the report
+	goes to standard output. A plot that cannot be drawn is noted in the
+	report and does not fail the check.
+
+*--plot-script* _PATH_
+	Where *allan_plot.py* is (as for *imuctl allan*).
+
+The exit status is 6 when a check failed (the report is written first).
 
 # OFFLINE COMMANDS
 
@@ -495,6 +545,9 @@ are described in *imud-protocol*(7). Errors go to standard error as
 *5*
 	The daemon refused the request (*ERROR*: unknown device or control, a
 	value out of range, permission denied, no estimate yet).
+
+*6*
+	*selftest*: a check failed (its report says which).
 
 # ENVIRONMENT
 

@@ -93,7 +93,7 @@ stream resumes. Other clients are not affected.
 
 # PRIVILEGES
 
-*?SET*, *?RESET*, *?ADD* and *?REMOVE* change the daemon. They are accepted
+*?SET*, *?RESET*, *?ADD*, *?REMOVE* and *?SELFTEST* change the daemon. They are accepted
 only from a peer (as the kernel reports it, SO_PEERCRED) that is root, has the
 daemon's own uid, or belongs to the configured *group* (as its primary group
 or a supplementary one). Others get *ERROR* "permission denied: SET needs root
@@ -408,6 +408,55 @@ a *DEVICE* object with "event":"add"; watching clients get it as an event too.
 *{"device":"PATH"}* (required; the URI or stable id work too): stops the
 device and saves its estimator state. Reply: a *DEVICE* object with
 "event":"remove" and "state":"stopped".
+
+## ?SELFTEST (privileged)
+
+*{"device":"PATH"}* (optional when the daemon has one device): runs the chip's
+own self-test (the i2c: and spi: chips mpu6500, mpu9250, icm20948, icm42688,
+the LSM6DSO family and lsm9ds1; procedures and limits in docs/devices.md). The
+device's own thread runs it between two reads, which takes a second or two
+(the device sends no samples meanwhile), then streams on as configured; the
+reply comes when it is done, other clients are served meanwhile. A device
+without a chip self-test (sim:, replay:, serial:, iio:, hid:, the other chips)
+gets *ERROR* "?SELFTEST: PATH: ...: this device has no chip self-test ..."; a
+test that could not run (no data from the chip, the bus failed, the device was
+removed) gets an *ERROR* saying so. Reply: a *SELFTEST* object.
+
+[[ *Name*
+:[ *Always?*
+:[ *Type*
+:< *Description*
+|  class
+:  Yes
+:  string
+:  "SELFTEST"
+|  device
+:  Yes
+:  string
+:  the device's path
+|  chip
+:  Yes
+:  string
+:  the chip that ran it ("mpu9250")
+|  method
+:  Yes
+:  string
+:  the procedure and the source of its limits, one line
+|  passed
+:  Yes
+:  boolean
+:  every check passed
+|  checks
+:  Yes
+:  array
+:  one object per check: *name* ("gyro_x", "gyro_x_offset", "accel_z"), *value*, *low*, *high* (left out when the limit is open), *unit* ("ratio": the response over the factory one; "mg"; "dps"), *passed*
+
+```
+?SELFTEST={"device":"/dev/i2c-1"};
+{"class":"SELFTEST","device":"/dev/i2c-1","chip":"mpu9250","method":"...",
+ "passed":true,"checks":[{"name":"gyro_x","value":0.98,"low":0.5,
+ "unit":"ratio","passed":true},...]}
+```
 
 # REPORTS
 
