@@ -416,7 +416,9 @@ own self-test (the i2c: and spi: chips mpu6500, mpu9250, icm20948, icm42688,
 the LSM6DSO family and lsm9ds1; procedures and limits in docs/devices.md). The
 device's own thread runs it between two reads, which takes a second or two
 (the device sends no samples meanwhile), then streams on as configured; the
-reply comes when it is done, other clients are served meanwhile. A device
+reply comes when it is done, other clients are served meanwhile (*?GET* answers
+with the values from before the test, *?SET* of the device's controls is an
+*ERROR* until it ends). A device
 without a chip self-test (sim:, replay:, serial:, iio:, hid:, the other chips)
 gets *ERROR* "?SELFTEST: PATH: ...: this device has no chip self-test ..."; a
 test that could not run (no data from the chip, the bus failed, the device was

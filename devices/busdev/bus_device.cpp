@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <thread>
 #include <utility>
 
 #include "devices/mono_clock.hpp"
@@ -108,13 +109,36 @@ std::map<std::string, std::uint64_t> BusDevice::stats() const {
     return s;
 }
 
+// The chip lock, or (while the reader holds it for a self-test, a second or two) none: the
+// server thread answers from the snapshot then instead of waiting.
+std::unique_lock<std::mutex> BusDevice::lock_unless_testing() const {
+    std::unique_lock lock(chip_mu_, std::try_to_lock);
+    while (!lock.owns_lock()) {
+        if (st_running_.load()) return lock;
+        std::this_thread::sleep_for(std::chrono::microseconds(50));  // a read: microseconds
+        lock.try_lock();
+    }
+    return lock;
+}
+
 std::vector<ControlInfo> BusDevice::controls() const {
-    std::lock_guard lock(chip_mu_);
+    const auto lock = lock_unless_testing();
+    if (!lock.owns_lock()) {
+        std::lock_guard st(st_mu_);
+        return st_controls_;
+    }
     return chip_ ? chip_->controls() : controls_;
 }
 
 ControlValue BusDevice::get_control(const std::string& name) const {
-    std::lock_guard lock(chip_mu_);
+    const auto lock = lock_unless_testing();
+    if (!lock.owns_lock()) {
+        std::lock_guard st(st_mu_);
+        for (const auto& [n, v] : st_values_)
+            if (n == name) return v;
+        find_control(st_controls_, name);  // throws, naming the known controls
+        throw DeviceError(info_.uri + ": control '" + name + "' cannot be read now");
+    }
     if (chip_) return chip_->get_control(name);
     for (const auto& [n, v] : saved_)
         if (n == name) return v;
@@ -123,7 +147,10 @@ ControlValue BusDevice::get_control(const std::string& name) const {
 }
 
 void BusDevice::set_control(const std::string& name, const ControlValue& value) {
-    std::lock_guard lock(chip_mu_);
+    const auto lock = lock_unless_testing();
+    if (!lock.owns_lock())
+        throw DeviceError(info_.uri + ": the chip is running its self-test; set '" + name +
+                          "' again in a few seconds");
     if (!chip_)
         throw DeviceError(info_.uri + ": the device is not there now; set '" + name +
                           "' again when it is back");
@@ -270,11 +297,16 @@ void BusDevice::read_chip(std::vector<std::int64_t>& events, std::vector<Sample>
 }
 
 void BusDevice::self_test(SelfTestDone done) {
-    {
-        std::lock_guard lock(chip_mu_);
-        if (!chip_) throw DeviceError(info_.uri + ": the device is not there now; no self-test");
-    }
     if (job_fd_ < 0) throw DeviceError(info_.uri + ": cannot hand a self-test to the reader");
+    {
+        std::lock_guard lock(job_mu_);
+        if (st_busy_) throw DeviceError(info_.uri + ": a self-test is already running");
+    }
+    {
+        const auto lock = lock_unless_testing();
+        if (lock.owns_lock() && !chip_)
+            throw DeviceError(info_.uri + ": the device is not there now; no self-test");
+    }
     {
         std::lock_guard lock(job_mu_);
         if (st_busy_) throw DeviceError(info_.uri + ": a self-test is already running");
@@ -285,6 +317,21 @@ void BusDevice::self_test(SelfTestDone done) {
     if (::write(job_fd_, &one, sizeof one) < 0) {
         // Only a counter overflow fails, and then it is readable anyway.
     }
+}
+
+// Reader thread, under the chip lock: what controls() and get_control() answer meanwhile.
+void BusDevice::snapshot_controls() {
+    std::vector<std::pair<std::string, ControlValue>> values;
+    const auto list = chip_->controls();
+    for (const auto& c : list) {
+        try {
+            values.emplace_back(c.name, chip_->get_control(c.name));
+        } catch (const std::exception&) {  // unreadable: listed, without a value
+        }
+    }
+    std::lock_guard st(st_mu_);
+    st_controls_ = list;
+    st_values_ = std::move(values);
 }
 
 void BusDevice::fail_self_test(const std::string& why) {
@@ -325,6 +372,12 @@ void BusDevice::run_self_test() {
     SelfTestResult r;
     try {
         std::lock_guard lock(chip_mu_);
+        snapshot_controls();
+        st_running_ = true;  // from here the server thread answers from the snapshot
+        struct Done {
+            std::atomic<bool>& flag;
+            ~Done() { flag = false; }
+        } clear{st_running_};
         r = chip_->self_test();
         controls_ = chip_->controls();
     } catch (const std::exception& e) {

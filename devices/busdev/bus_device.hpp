@@ -121,6 +121,8 @@ private:
     void run_self_test();                         // reader thread, when job_fd_ is readable
     void fail_self_test(const std::string& why);  // the pending one, if any
     void finish_self_test(const SelfTestDone& done, SelfTestResult r);
+    void snapshot_controls();  // reader thread, under chip_mu_, before a self-test
+    std::unique_lock<std::mutex> lock_unless_testing() const;  // unlocked: a test runs
 
     // reader::Source: the data-ready fd or the next poll tick, one chip read, re-probe.
     std::int64_t wait(std::int64_t now_ns, std::vector<int>& fds) override;
@@ -151,7 +153,11 @@ private:
     int job_fd_ = -1;    // eventfd: a self-test is waiting for the reader thread
     std::mutex job_mu_;  // guards pending_test_, st_busy_
     SelfTestDone pending_test_;
-    bool st_busy_ = false;  // asked for and not answered yet
+    bool st_busy_ = false;                  // asked for and not answered yet
+    std::atomic<bool> st_running_{false};   // the reader holds chip_mu_ for the test
+    mutable std::mutex st_mu_;              // guards st_controls_, st_values_
+    std::vector<ControlInfo> st_controls_;  // controls() while a test runs
+    std::vector<std::pair<std::string, ControlValue>> st_values_;
 
     // reader-thread state
     std::int64_t next_poll_ns_ = 0;

@@ -1,6 +1,7 @@
 // ?SELFTEST's path through the i2c: backend: BusDevice::self_test hands the MPU-9250 core's
 // self-test to the reader thread, which runs it between two reads on the register model (run
 // in real time by the bus wrapper below), reports through the callback and streams on.
+#include <algorithm>
 #include <chrono>
 #include <future>
 #include <mutex>
@@ -108,6 +109,34 @@ TEST(BusSelfTest, TheReaderRunsItAndStreamsOn) {
     rig.dev->stop();
 }
 
+TEST(BusSelfTest, ControlsAnswerAtOnceMeanwhile) {
+    StBusRig rig;
+    rig.dev->start({&rig.q, 0, {}});
+    ASSERT_FALSE(rig.collect(3).empty());
+    const ControlValue odr = rig.dev->get_control("odr");
+    std::promise<SelfTestResult> p;
+    auto f = p.get_future();
+    rig.dev->self_test([&p](SelfTestResult r) { p.set_value(std::move(r)); });
+    bool refused = false;
+    auto slowest = std::chrono::steady_clock::duration::zero();
+    while (f.wait_for(5ms) != std::future_status::ready) {
+        const auto t0 = std::chrono::steady_clock::now();
+        EXPECT_EQ(rig.dev->get_control("odr"), odr);  // the snapshot, not a wait for the lock
+        EXPECT_EQ(rig.dev->controls().size(), 4u);
+        try {
+            rig.dev->set_control("odr", odr);
+        } catch (const DeviceError& e) {
+            refused = refused || std::string(e.what()).find("self-test") != std::string::npos;
+        }
+        slowest = std::max(slowest, std::chrono::steady_clock::now() - t0);
+    }
+    EXPECT_TRUE(refused);  // the test runs ~0.5 s: some of the calls fell inside it
+    EXPECT_LT(slowest, 200ms);
+    EXPECT_TRUE(f.get().passed());
+    rig.dev->set_control("odr", odr);  // and afterwards as before
+    rig.dev->stop();
+}
+
 TEST(BusSelfTest, AFailingChipIsReportedNotThrown) {
     StBusRig rig;
     rig.model.st_gain[3] = 0.2;  // gyro x
@@ -127,6 +156,9 @@ TEST(BusSelfTest, AFailingChipIsReportedNotThrown) {
 TEST(BusSelfTest, ANotStartedOrStoppedDeviceSaysSo) {
     StBusRig rig;
     EXPECT_THROW(rig.dev->self_test([](SelfTestResult) {}), DeviceError);  // not open yet
+    rig.dev->start({&rig.q, 0, {}});
+    rig.dev->stop();
+    EXPECT_THROW(rig.dev->self_test([](SelfTestResult) {}), DeviceError);  // closed
 }
 
 }  // namespace
