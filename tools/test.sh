@@ -10,7 +10,7 @@ root=$(cd "$(dirname "$0")/.." && pwd)
 export IMUD_DATA_DIR=${IMUD_DATA_DIR:-$(cd "$root/.." && pwd)/shared/data}
 jobs=$(nproc)
 # The tests that run several threads of the daemon at once (ThreadSanitizer's part).
-tsan_tests='^(Server[A-Za-z]*|DirectAndQueued/ServerWriteMode|ClientTest|PrivilegeTest|SampleQueue|SimDevice|Replay|DeviceManager|UsbAutoAdd)[.]|^daemon_(protocol|lifecycle|imuctl|hotplug|hostile|gpsd|nmea|mqtt|time|mount|heading|selftest)$|^MqttOutput[.]'
+tsan_tests='^(Server[A-Za-z]*|DirectAndQueued/ServerWriteMode|ClientTest|PrivilegeTest|SampleQueue|SimDevice|Replay|DeviceManager|UsbAutoAdd|SelfTestRequest|BusSelfTest)[.]|^daemon_(protocol|lifecycle|imuctl|hotplug|hostile|gpsd|nmea|mqtt|time|mount|heading|selftest)$|^MqttOutput[.]'
 
 "$root/tools/install-deps.sh"
 
@@ -38,8 +38,8 @@ ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:ha
 echo "== build (ThreadSanitizer: the threaded parts)"
 "$root/tools/build.sh" "$root/build-tsan" -DIMUD_TSAN=ON -DIMUD_BUILD_BENCH=OFF \
   -DIMUD_BUILD_KERNEL_TIER=OFF -DCMAKE_BUILD_TYPE=Debug "-DCMAKE_CXX_FLAGS_DEBUG=-O1 -g1" \
-  -- imud imuctl man ipc_tests ipc_test_server devices_tests daemon_unit_tests
-echo "== threaded tests under TSan (server, sample queue, device manager, USB auto-add, outputs, daemon)"
+  -- imud imuctl man ipc_tests ipc_test_server devices_tests daemon_unit_tests bus_tests
+echo "== threaded tests under TSan (server, sample queue, device manager, USB auto-add, outputs, self-test, daemon)"
 TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1 \
   ctest --test-dir "$root/build-tsan" --output-on-failure -j "$jobs" --timeout 900 \
   -R "$tsan_tests"
