@@ -52,3 +52,13 @@ if(TARGET imuctl AND TARGET imud_estimator)
     PROPERTIES ENVIRONMENT "IMUD_DATA_DIR=${IMUD_DATA_DIR}"
     DISCOVERY_TIMEOUT 30)
 endif()
+
+# imuctl selftest's judgement (tools/imuctl/selftest_report.cpp) on synthetic captures.
+if(TARGET imud_estimator)
+  add_executable(selftest_report_tests selftest_report_test.cpp
+                 ${PROJECT_SOURCE_DIR}/tools/imuctl/selftest_report.cpp)
+  target_include_directories(selftest_report_tests PRIVATE ${PROJECT_SOURCE_DIR})
+  target_link_libraries(selftest_report_tests PRIVATE imud_estimator nlohmann_json::nlohmann_json
+                        CLI11::CLI11 GTest::gtest_main)
+  gtest_discover_tests(selftest_report_tests DISCOVERY_TIMEOUT 30)
+endif()

@@ -112,6 +112,14 @@ SelftestDevice st_device(const nlohmann::json& before, const nlohmann::json& aft
     };
     d.dropped = delta("dropped");
     d.rejected = delta("rejected");
+    const auto b = before.value("stats", nlohmann::json::object());
+    const auto a = after.value("stats", nlohmann::json::object());  // named: items() refers to it
+    for (const auto& [name, v] : a.items()) {
+        if (!v.is_number_unsigned() || name == "samples" || name == "reads" || name == "wakeups")
+            continue;
+        const auto was = b.value(name, std::uint64_t{0}), now = v.get<std::uint64_t>();
+        if (now > was) d.grown[name] = now - was;
+    }
     return d;
 }
 

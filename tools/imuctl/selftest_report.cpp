@@ -103,6 +103,15 @@ SelftestLine st_noise_line(const char* sensor, const imud::Vec3d& nd, double typ
 
 }  // namespace
 
+bool selftest_loss_counter(const std::string& name) {
+    static const char* const loss[] = {"fifo_overflows",   "overflows",  "bus_errors",
+                                       "frames_bad",       "lines_bad",  "invalid_packets",
+                                       "fifo_bad_headers", "reconnects", "overruns"};
+    for (const char* l : loss)
+        if (name == l) return true;
+    return false;
+}
+
 std::optional<NoiseTypical> typical_noise(const std::string& driver, const std::string& model) {
     constexpr double d2r = 1 / kStR2D, ug = 1e-6 * kStG0;
     struct Row {
@@ -192,10 +201,13 @@ std::vector<SelftestLine> selftest_lines(const SelftestDevice& dev, const Selfte
                              " Hz: " + st_num(f.rate_ppm, 4) + " ppm (limit ±10000 ppm = ±1 %)";
     out.push_back(
         st_line(std::isfinite(f.rate_ppm) && std::abs(f.rate_ppm) <= kStRateLimitPpm, rate));
-    out.push_back(st_line(dev.dropped == 0 && dev.rejected == 0,
+    std::string lost;
+    for (const auto& [name, n] : dev.grown)
+        if (selftest_loss_counter(name)) lost += ", " + name + " +" + std::to_string(n);
+    out.push_back(st_line(dev.dropped == 0 && dev.rejected == 0 && lost.empty(),
                           "dropped " + std::to_string(dev.dropped) + ", rejected " +
-                              std::to_string(dev.rejected) +
-                              " samples during the capture (limit 0)"));
+                              std::to_string(dev.rejected) + " samples" + lost +
+                              " during the capture (limit 0)"));
     if (!f.has_temp) {
         out.push_back({SelftestLine::skip, "temperature: the device reports none"});
     } else {
@@ -284,6 +296,11 @@ std::string selftest_markdown(const SelftestDevice& dev, const SelftestChip& chi
     o << "\n## Counts\n\n| samples | seq gaps | dropped | rejected | lost by this client |\n"
       << "|---|---|---|---|---|\n| " << f.n << " | " << f.seq_gaps << " | " << dev.dropped << " | "
       << dev.rejected << " | " << cap.lost_lines << " |\n";
+    if (!dev.grown.empty()) {
+        o << "\nDevice counters that grew during the capture:";
+        for (const auto& [name, n] : dev.grown) o << " " << name << " +" << n;
+        o << ".\n";
+    }
 
     o << "\n## Temperature\n\n";
     if (f.has_temp)

@@ -10,12 +10,14 @@
 //   sample rate within ±1 % of the nominal one (10 000 ppm: the InvenSense and ST parts'
 //     internal-oscillator tolerance is of that order; a worse one means a wrong ODR setting or
 //     lost samples);
-//   no dropped and no rejected samples during the capture;
+//   no dropped and no rejected samples during the capture, and no growth of the backend's
+//     loss counters (fifo_overflows, bus_errors, frames_bad, ...: selftest_loss_counter);
 //   temperature drift ≤ 2 °C over the capture (a still capture's noise and bias figures assume
 //     a steady die).
 #pragma once
 
 #include <cstdint>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -32,7 +34,13 @@ struct SelftestDevice {
     std::string name, driver, model, uri;
     double rate_hz = 0;                       ///< nominal
     std::uint64_t dropped = 0, rejected = 0;  ///< during the capture (after − before)
+    /// The backend's counters (?DEVICES "stats") that grew during the capture, by how much.
+    std::map<std::string, std::uint64_t> grown;
 };
+
+/// Counters of the backends that mean lost or broken data (a FIFO overflow loses samples
+/// before they are stamped): any growth fails the dropped/rejected check.
+bool selftest_loss_counter(const std::string& name);
 
 /// The still capture: raw samples in arrival order with the host's CLOCK_MONOTONIC at arrival.
 struct SelftestCapture {
