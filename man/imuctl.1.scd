@@ -267,7 +267,7 @@ A hardware check of one device (default: the only device) that ends in a
 report. First the chip's own self-test, where the chip has one (*?SELFTEST*,
 privileged; the i2c: and spi: chips mpu6500, mpu9250, icm20948, icm42688,
 the LSM6DSO family and lsm9ds1, each with its datasheet's procedure and pass
-limits, see docs/devices.md); the device stops streaming for a second or two
+limits, see docs/chips.md); the device stops streaming for a second or two
 meanwhile. Then a still capture of _N_ seconds (default 60) of the raw stream,
 from which it measures:
 
@@ -279,7 +279,8 @@ from which it measures:
 - the sample rate against the host's clock (the least-squares slope of the
   arrival times over the sequence numbers) and its error from the nominal
   rate in ppm;
-- the samples dropped and rejected during the capture (*?DEVICES*);
+- the samples dropped and rejected during the capture (*?DEVICES*), and the
+  backend's counters that grew meanwhile;
 - the temperature's mean and drift.
 
 The report starts with one *PASS*, *FAIL* or *SKIP* line per check, then the
@@ -287,7 +288,9 @@ figures. Pass limits: the chip self-test's own; noise density at most 3 x the
 datasheet's typical value where the model is known (mpu6050, mpu6500,
 mpu9250, icm20948, icm42688; the sim's defaults for *sim:*), otherwise the
 figure only (*SKIP*); sample rate within +-1 % (10000 ppm, the parts'
-oscillator tolerance); no dropped or rejected samples; temperature drift within
+oscillator tolerance); no dropped or rejected samples and no growth of a loss
+counter (*fifo_overflows*, *overflows*, *bus_errors*, *frames_bad*, *lines_bad*,
+*invalid_packets*, *fifo_bad_headers*, *reconnects*, *overruns*); temperature drift within
 +-2 degC over the capture. A device without a chip self-test gets *SKIP chip
 self-test: not available*; a self-test that could not run (permission denied,
 the device went away) is a *FAIL*. Keep the device still during the capture.
