@@ -413,7 +413,7 @@ device and saves its estimator state. Reply: a *DEVICE* object with
 
 *{"device":"PATH"}* (optional when the daemon has one device): runs the chip's
 own self-test (the i2c: and spi: chips mpu6500, mpu9250, icm20948, icm42688,
-the LSM6DSO family and lsm9ds1; procedures and limits in docs/devices.md). The
+the LSM6DSO family and lsm9ds1; procedures and limits in docs/chips.md). The
 device's own thread runs it between two reads, which takes a second or two
 (the device sends no samples meanwhile), then streams on as configured; the
 reply comes when it is done, other clients are served meanwhile (*?GET* answers
