@@ -197,7 +197,7 @@ _/run/imud/imud.sock_
 	The socket (when run as root or by systemd). Mode 0660; its group is the
 	configuration's *group*. Members of that group, root and imud's own user
 	may send the requests that change the daemon (*?SET*, *?RESET*, *?ADD*,
-	*?REMOVE*); everyone who can open the socket may read.
+	*?REMOVE*, *?SELFTEST*); everyone who can open the socket may read.
 
 _/var/lib/imud/<id>.json_
 	The saved estimator state of the device with stable id _<id>_ (the
