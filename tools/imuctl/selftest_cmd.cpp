@@ -133,8 +133,8 @@ void st_write(const fs::path& p, const std::string& text) {
 void run_selftest(const SelftestOptions& o, const GlobalOptions& g) {
     auto c = connect(g);
     const std::string dev = pick_device(*c, o.device);
-    const auto before = st_device_entry(*c, dev);
-    const SelftestChip chip = st_chip(*c, dev);  // first: it interrupts the stream briefly
+    const SelftestChip chip = st_chip(*c, dev);    // first: it interrupts the stream briefly
+    const auto before = st_device_entry(*c, dev);  // the counters from here on
     const SelftestCapture cap = st_capture(*c, dev, o.seconds);
     const SelftestDevice d = st_device(before, st_device_entry(*c, dev));
     const SelftestFigures f = selftest_figures(cap, d.rate_hz);
