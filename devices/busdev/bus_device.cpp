@@ -1,7 +1,12 @@
 #include "devices/busdev/bus_device.hpp"
 
+#include <sys/eventfd.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <chrono>
+#include <thread>
+#include <utility>
 
 #include "devices/mono_clock.hpp"
 #include "devices/text.hpp"
@@ -40,9 +45,13 @@ BusDevice::BusDevice(DeviceInfo info, BusLoopOptions options, ChipFactory make_c
       opts_(options),
       make_chip_(std::move(make_chip)),
       make_events_(std::move(make_events)),
+      job_fd_(::eventfd(0, EFD_CLOEXEC | EFD_NONBLOCK)),
       loop_(*this, liveness(opts_, static_cast<bool>(make_events_))) {}
 
-BusDevice::~BusDevice() { stop(); }
+BusDevice::~BusDevice() {
+    stop();
+    if (job_fd_ >= 0) ::close(job_fd_);
+}
 
 void BusDevice::probe_and_replay(chips::ChipDriver& chip) {
     chip.restore_state(saved_state());  // the newest the chip had (a reconnect), else the file's
@@ -79,7 +88,10 @@ void BusDevice::start(const DeviceContext& ctx) {
     loop_.start(ctx, join(chip_->take_warnings(), "; "));  // what the probe found odd
 }
 
-void BusDevice::stop() { loop_.stop(); }
+void BusDevice::stop() {
+    loop_.stop();
+    fail_self_test(info_.uri + ": the device was stopped before its self-test ran");
+}
 
 std::map<std::string, std::uint64_t> BusDevice::stats() const {
     std::map<std::string, std::uint64_t> s;
@@ -97,13 +109,36 @@ std::map<std::string, std::uint64_t> BusDevice::stats() const {
     return s;
 }
 
+// The chip lock, or (while the reader holds it for a self-test, a second or two) none: the
+// server thread answers from the snapshot then instead of waiting.
+std::unique_lock<std::mutex> BusDevice::lock_unless_testing() const {
+    std::unique_lock lock(chip_mu_, std::try_to_lock);
+    while (!lock.owns_lock()) {
+        if (st_running_.load()) return lock;
+        std::this_thread::sleep_for(std::chrono::microseconds(50));  // a read: microseconds
+        lock.try_lock();
+    }
+    return lock;
+}
+
 std::vector<ControlInfo> BusDevice::controls() const {
-    std::lock_guard lock(chip_mu_);
+    const auto lock = lock_unless_testing();
+    if (!lock.owns_lock()) {
+        std::lock_guard st(st_mu_);
+        return st_controls_;
+    }
     return chip_ ? chip_->controls() : controls_;
 }
 
 ControlValue BusDevice::get_control(const std::string& name) const {
-    std::lock_guard lock(chip_mu_);
+    const auto lock = lock_unless_testing();
+    if (!lock.owns_lock()) {
+        std::lock_guard st(st_mu_);
+        for (const auto& [n, v] : st_values_)
+            if (n == name) return v;
+        find_control(st_controls_, name);  // throws, naming the known controls
+        throw DeviceError(info_.uri + ": control '" + name + "' cannot be read now");
+    }
     if (chip_) return chip_->get_control(name);
     for (const auto& [n, v] : saved_)
         if (n == name) return v;
@@ -112,7 +147,10 @@ ControlValue BusDevice::get_control(const std::string& name) const {
 }
 
 void BusDevice::set_control(const std::string& name, const ControlValue& value) {
-    std::lock_guard lock(chip_mu_);
+    const auto lock = lock_unless_testing();
+    if (!lock.owns_lock())
+        throw DeviceError(info_.uri + ": the chip is running its self-test; set '" + name +
+                          "' again in a few seconds");
     if (!chip_)
         throw DeviceError(info_.uri + ": the device is not there now; set '" + name +
                           "' again when it is back");
@@ -136,10 +174,13 @@ void BusDevice::restore_state(const std::string& state) {
 }
 
 void BusDevice::close() {
-    std::lock_guard lock(chip_mu_);
-    chip_.reset();
-    events_.reset();
-    next_poll_ns_ = 0;
+    {
+        std::lock_guard lock(chip_mu_);
+        chip_.reset();
+        events_.reset();
+        next_poll_ns_ = 0;
+    }
+    fail_self_test(info_.uri + ": the device went away before its self-test ran");
 }
 
 reader::Reopen BusDevice::reopen() {
@@ -179,8 +220,10 @@ std::string BusDevice::silent_hint() const {
 std::int64_t BusDevice::wait(std::int64_t now_ns, std::vector<int>& fds) {
     if (events_) {
         fds.push_back(events_->fd());
+        fds.push_back(job_fd_);  // last: read_once looks there first
         return reader::kNever;
     }
+    fds.push_back(job_fd_);
     double hz = opts_.poll_hz;
     if (hz <= 0) {
         std::lock_guard lock(chip_mu_);
@@ -192,9 +235,13 @@ std::int64_t BusDevice::wait(std::int64_t now_ns, std::vector<int>& fds) {
     return next_poll_ns_;
 }
 
-reader::ReadResult BusDevice::read_once(std::span<const short>, std::int64_t,
+reader::ReadResult BusDevice::read_once(std::span<const short> revents, std::int64_t,
                                         std::vector<Sample>& out) {
     try {
+        if (!revents.empty() && revents.back() != 0) {
+            run_self_test();
+            return {true, false, {}};
+        }
         std::vector<std::int64_t> events;
         if (events_) {
             // Edges that queued up while we were busy belong to samples the FIFO holds now.
@@ -247,6 +294,106 @@ void BusDevice::read_chip(std::vector<std::int64_t>& events, std::vector<Sample>
     }
     const auto times = bus_sample_times(out.size(), events, read_ns, odr > 0 ? 1e9 / odr : 0);
     for (std::size_t i = 0; i < out.size(); ++i) out[i].t_ns = times[i];
+}
+
+void BusDevice::self_test(SelfTestDone done) {
+    if (job_fd_ < 0) throw DeviceError(info_.uri + ": cannot hand a self-test to the reader");
+    {
+        std::lock_guard lock(job_mu_);
+        if (st_busy_) throw DeviceError(info_.uri + ": a self-test is already running");
+    }
+    {
+        const auto lock = lock_unless_testing();
+        if (lock.owns_lock() && !chip_)
+            throw DeviceError(info_.uri + ": the device is not there now; no self-test");
+    }
+    {
+        std::lock_guard lock(job_mu_);
+        if (st_busy_) throw DeviceError(info_.uri + ": a self-test is already running");
+        pending_test_ = std::move(done);
+        st_busy_ = true;
+    }
+    const std::uint64_t one = 1;
+    if (::write(job_fd_, &one, sizeof one) < 0) {
+        // Only a counter overflow fails, and then it is readable anyway.
+    }
+}
+
+// Reader thread, under the chip lock: what controls() and get_control() answer meanwhile.
+void BusDevice::snapshot_controls() {
+    std::vector<std::pair<std::string, ControlValue>> values;
+    const auto list = chip_->controls();
+    for (const auto& c : list) {
+        try {
+            values.emplace_back(c.name, chip_->get_control(c.name));
+        } catch (const std::exception&) {  // unreadable: listed, without a value
+        }
+    }
+    std::lock_guard st(st_mu_);
+    st_controls_ = list;
+    st_values_ = std::move(values);
+}
+
+void BusDevice::fail_self_test(const std::string& why) {
+    SelfTestDone done;
+    {
+        std::lock_guard lock(job_mu_);
+        done = std::exchange(pending_test_, {});
+    }
+    if (!done) return;
+    SelfTestResult r;
+    r.chip = info_.model;
+    r.error = why;
+    finish_self_test(done, std::move(r));
+}
+
+void BusDevice::finish_self_test(const SelfTestDone& done, SelfTestResult r) {
+    {
+        std::lock_guard lock(job_mu_);
+        st_busy_ = false;  // before the reply: its client may ask again at once
+    }
+    done(std::move(r));
+}
+
+// The chip core runs the procedure (a second or so) while nothing else touches it; its
+// data-ready edges meanwhile belong to self-test samples and are dropped, and the poll clock
+// restarts, so streaming resumes as after a control change.
+void BusDevice::run_self_test() {
+    std::uint64_t n = 0;
+    if (::read(job_fd_, &n, sizeof n) < 0) {
+        // EAGAIN: woken spuriously; the pending job (if any) runs anyway.
+    }
+    SelfTestDone done;
+    {
+        std::lock_guard lock(job_mu_);
+        done = std::exchange(pending_test_, {});
+    }
+    if (!done) return;
+    SelfTestResult r;
+    try {
+        std::lock_guard lock(chip_mu_);
+        snapshot_controls();
+        st_running_ = true;  // from here the server thread answers from the snapshot
+        struct Done {
+            std::atomic<bool>& flag;
+            ~Done() { flag = false; }
+        } clear{st_running_};
+        r = chip_->self_test();
+        controls_ = chip_->controls();
+    } catch (const std::exception& e) {
+        r = {};
+        r.chip = info_.model;
+        r.error = e.what();
+        if (dynamic_cast<const bus::BusError*>(&e)) {
+            finish_self_test(done, std::move(r));
+            throw;  // the bus failed: the loop closes and reconnects as after a failed read
+        }
+    }
+    if (events_)
+        while (events_->wait(std::chrono::nanoseconds(0))) {
+        }
+    next_poll_ns_ = 0;
+    finish_self_test(done, std::move(r));
 }
 
 }  // namespace imud
