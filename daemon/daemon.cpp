@@ -218,7 +218,9 @@ std::thread start_estimator(SampleQueue& queue, DeviceManager& devices, ipc::Ser
         };
         while (running.load(std::memory_order_relaxed)) {
             batch.clear();
-            queue.pop_all(batch, std::chrono::milliseconds(100));
+            // Samples, status news (wake_consumer) and close() wake it: the timeout is only a
+            // backstop, so an idle daemon does not wake 10 times a second.
+            queue.pop_all(batch, std::chrono::seconds(5));
             server.begin_batch();
             devices.run_batch(batch, publish);
             server.end_batch();

@@ -150,6 +150,8 @@ DeviceView DeviceManager::add(const DeviceConfig& cfg,
         v = view_locked(*slots_[id]);
         if (on_added) on_added(v);
     }
+    // Its backlog and the status news held while it opened are the estimator thread's now.
+    queue_.wake_consumer();
     if (events_) events_(device_event_line(v, "add"));
     return v;
 }
@@ -175,8 +177,11 @@ void DeviceManager::open_slot(Slot& slot, bool rate_given, std::uint32_t id) {
     ctx.queue = &queue_;
     ctx.slot = id;
     ctx.on_status = [this, id](const DeviceStatus& st) {
-        std::lock_guard status_lock(status_mu_);
-        pending_status_.emplace_back(id, st);
+        {
+            std::lock_guard status_lock(status_mu_);
+            pending_status_.emplace_back(id, st);
+        }
+        queue_.wake_consumer();  // the estimator thread reports it (no sample may follow)
     };
     // Device state (BNO055: its calibration profile) goes in before the device opens.
     if (store_) slot.device->restore_state(store_->load_device(slot.device->info().stable_id));

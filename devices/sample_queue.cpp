@@ -83,11 +83,12 @@ std::size_t SampleQueue::pop_all(std::vector<Sample>& out, std::chrono::millisec
     std::size_t n = 0;
     {
         std::unique_lock lock(mu_);
-        if (size_ == 0 && !closed_) {
+        if (size_ == 0 && !closed_ && !woken_) {
             ++consumers_waiting_;
-            cv_.wait_for(lock, timeout, [&] { return size_ > 0 || closed_; });
+            cv_.wait_for(lock, timeout, [&] { return size_ > 0 || closed_ || woken_; });
             --consumers_waiting_;
         }
+        woken_ = false;
         n = size_;
         if (n == 0) return 0;
         const std::size_t first = std::min(n, capacity_ - head_);
@@ -120,6 +121,14 @@ std::size_t SampleQueue::size() const {
 bool SampleQueue::closed() const {
     std::lock_guard lock(mu_);
     return closed_;
+}
+
+void SampleQueue::wake_consumer() {
+    {
+        std::lock_guard lock(mu_);
+        woken_ = true;
+    }
+    cv_.notify_one();
 }
 
 void SampleQueue::close() {

@@ -40,6 +40,9 @@ public:
 
     /// Wakes a waiting consumer; later pops return immediately.
     void close();
+    /// Makes the consumer's current (or next) pop_all return, with 0 samples if none are
+    /// queued: news without a sample (a device's status changed) needs no polling.
+    void wake_consumer();
 
     std::size_t capacity() const { return capacity_; }
     /// Samples currently queued.
@@ -59,6 +62,7 @@ private:
     std::vector<std::uint64_t> dropped_;  // indexed by device slot
     std::uint64_t total_dropped_ = 0;
     bool closed_ = false;
+    bool woken_ = false;  // wake_consumer() since the last pop_all
     // Wake-ups are only sent when someone waits: at 8 kHz per device an unconditional
     // notify per sample would cost a futex syscall each.
     std::condition_variable space_cv_;  // push_wait() waiters

@@ -45,6 +45,24 @@ TEST(SampleQueue, PushManyQueuesInOrderAndDropsTheOldestWhenFull) {
     EXPECT_EQ(q.take_dropped(2), 3u);
 }
 
+TEST(SampleQueue, WakeConsumerEndsAWaitWithoutSamples) {
+    SampleQueue q(8);
+    std::vector<Sample> out;
+    std::atomic<bool> returned{false};
+    std::thread consumer([&] {
+        q.pop_all(out, 30s);
+        returned = true;
+    });
+    q.wake_consumer();  // before or during its wait: either way the pop returns
+    consumer.join();
+    EXPECT_TRUE(returned);
+    EXPECT_TRUE(out.empty());
+    // The wake is used up: the next pop waits (here: times out) again.
+    const auto t0 = std::chrono::steady_clock::now();
+    EXPECT_EQ(q.pop_all(out, 50ms), 0u);
+    EXPECT_GE(std::chrono::steady_clock::now() - t0, 50ms);
+}
+
 TEST(SampleQueue, WrapsAroundTheRing) {
     SampleQueue q(4);
     std::vector<Sample> out;
