@@ -19,7 +19,8 @@ struct DeviceManager::Slot {
     std::uint32_t id = 0;
     std::string name;
     DeviceConfig config;
-    Mount mount;  // sensor → body, applied before the estimator
+    Mount mount;          // sensor → body, applied before the estimator
+    SlotCalibration cal;  // stored calibration, applied before the mount; ?CALIBRATE collections
     std::unique_ptr<Device> device;
     DeviceInfo info;
     DeviceStatus status;
@@ -128,6 +129,7 @@ DeviceView DeviceManager::add(const DeviceConfig& cfg,
     slot->config = cfg;
     slot->device = std::move(device);
     slot->mount = device_mount(cfg);
+    slot->cal.mag_from_conf = conf_sets_mag({&defaults, &cfg.estimator});
     for (const auto* overrides : {&defaults, &cfg.estimator})
         for (const auto& [k, v] : *overrides)
             if (auto err = est::set_param(slot->params, k, v))
@@ -195,6 +197,8 @@ void DeviceManager::open_slot(Slot& slot, bool rate_given, std::uint32_t id) {
         } else if (!problem.empty()) {
             slot.warning = problem;  // stays in the status, whatever the device says later
         }
+        restore_calibration(*store_, slot.info.stable_id, slot.mount, !slot.restored, slot.cal,
+                            slot.params, slot.estimator, slot.warning);
     }
     slot.status.state = DeviceState::running;
 }
@@ -355,7 +359,8 @@ void DeviceManager::park_locked(Slot& s, const Sample& smp) {
 void DeviceManager::process_locked(
     Slot& s, const Sample& sensor,
     const std::function<void(const ipc::SampleReport&, double)>& publish) {
-    const Sample smp = s.mount.apply(sensor);  // everything from here on is in the body frame
+    s.cal.observe(sensor);
+    const Sample smp = s.mount.apply(s.cal.apply(sensor));  // body frame from here on
     est::Input in;
     in.dt = s.have_last ? static_cast<double>(smp.t_ns - s.last_t_ns) * 1e-9 : 0.0;
     s.last_t_ns = smp.t_ns;
@@ -526,7 +531,35 @@ bool DeviceManager::reset_estimator(const std::string& name) {
     Slot* s = find_locked(name);
     if (!s) return false;
     s->estimator.reset();
+    apply_gyro_prior(s->cal, s->mount, s->estimator);  // a stored calibration is not learned
     return true;
+}
+
+DeviceManager::CalibrationView DeviceManager::calibration(const std::string& name) const {
+    std::lock_guard lock(mu_);
+    Slot* s = find_locked(name);
+    if (!s) throw std::invalid_argument("no device '" + name + "'");
+    return {s->name, s->info.stable_id, s->cal.stored, s->cal.mag_from_conf, s->params};
+}
+
+void DeviceManager::set_calibration(const std::string& name, const DeviceCalibration& c,
+                                    bool new_gyro) {
+    const std::string id = calibration(name).stable_id;
+    if (store_) store_->save_calibration(id, c.empty() ? nlohmann::json() : calibration_to_json(c));
+    std::lock_guard lock(mu_);
+    Slot* s = find_locked(name);
+    if (!s) throw std::invalid_argument("device '" + name + "' went away");
+    s->cal.stored = c;
+    apply_mag_params(s->cal, s->mount, s->params);
+    s->estimator.set_params(s->params);
+    if (new_gyro) apply_gyro_prior(s->cal, s->mount, s->estimator);
+}
+
+void DeviceManager::collect(const std::string& name, std::shared_ptr<CalibrationCollector> c) {
+    std::lock_guard lock(mu_);
+    Slot* s = find_locked(name);
+    if (!s) throw std::invalid_argument("no device '" + name + "'");
+    s->cal.collectors.push_back(std::move(c));
 }
 
 std::vector<std::string> DeviceManager::save_all() {

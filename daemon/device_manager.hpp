@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "daemon/calibration_store.hpp"
 #include "daemon/config.hpp"
 #include "daemon/declination.hpp"
 #include "daemon/device_json.hpp"
@@ -69,6 +70,21 @@ public:
     void set_controls(const std::string& name,
                       const std::vector<std::pair<std::string, ControlValue>>& changes);
     bool reset_estimator(const std::string& name);
+
+    /// Calibration (daemon/calibration_store, daemon/calibration_requests). These throw
+    /// std::invalid_argument for an unknown device.
+    struct CalibrationView {
+        std::string device, stable_id;
+        DeviceCalibration stored;
+        bool mag_from_conf = false;
+        est::Params params;
+    };
+    CalibrationView calibration(const std::string& name) const;
+    /// Stores `c` in the device's state file, then applies it at once; with `new_gyro`, its
+    /// gyro bias becomes the estimator's bias. Also throws what StateStore throws.
+    void set_calibration(const std::string& name, const DeviceCalibration& c, bool new_gyro);
+    /// Feeds device `name`'s raw samples (sensor frame, uncalibrated) to `c` until it is done.
+    void collect(const std::string& name, std::shared_ptr<CalibrationCollector> c);
 
     /// Saves every device's estimator state; returns the problems (reported by the caller).
     std::vector<std::string> save_all();

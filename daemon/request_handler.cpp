@@ -179,6 +179,7 @@ std::vector<std::string> RequestHandler::reset(const ipc::Request& r) {
 }
 
 bool RequestHandler::handle_later(const ipc::Request& r, const ipc::Peer&, ipc::Reply reply) {
+    if (calibration_.handle_later(r, reply)) return true;
     if (r.name != "ADD") return false;
     DeviceConfig cfg;
     try {

@@ -1,12 +1,13 @@
 // Answers the requests the ipc server hands to the daemon: DEVICES, POLL, BIAS, GET, SET,
-// RESET, ADD, REMOVE. Runs on the server thread (ADD's open on the DeviceOpener's); argument
-// errors become ERROR replies.
+// RESET, ADD, REMOVE (CALIBRATE and CALIBRATION: daemon/calibration_requests). Runs on the server
+// thread (ADD's open on the DeviceOpener's); argument errors become ERROR replies.
 #pragma once
 
 #include <functional>
 #include <map>
 #include <string>
 
+#include "daemon/calibration_requests.hpp"
 #include "daemon/device_manager.hpp"
 #include "daemon/device_opener.hpp"
 #include "daemon/outputs.hpp"
@@ -44,6 +45,7 @@ private:
     DeviceOpener& opener_;
     std::function<std::map<std::string, std::string>()> estimator_defaults_;
     const Outputs* outputs_;
+    CalibrationRequests calibration_{devices_};  // ?CALIBRATE, ?CALIBRATION
 };
 
 }  // namespace imud

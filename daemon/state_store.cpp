@@ -7,6 +7,7 @@
 #include <cerrno>
 #include <cstring>
 #include <sstream>
+#include <stdexcept>
 #include <system_error>
 
 #include <nlohmann/json.hpp>
@@ -61,6 +62,12 @@ void StateStore::save(const std::string& stable_id, const est::State& state,
                           {"method", method},
                           {"estimator", est::state_to_json(state)}};
     if (!device_state.empty()) doc["device"] = device_state;
+    const nlohmann::json cal = cached_calibration(stable_id);
+    if (!cal.is_null()) doc["calibration"] = cal;
+    write_doc(stable_id, doc);
+}
+
+void StateStore::write_doc(const std::string& stable_id, const nlohmann::json& doc) {
     const std::string text = doc.dump() + "\n";
     const std::string final_path = path_for(stable_id);
     const std::string tmp = final_path + ".tmp";
@@ -158,6 +165,51 @@ std::optional<std::string> StateStore::read_file(const std::string& stable_id,
     return text;
 }
 
+// The parsed file when it is one of ours for this id, else null.
+nlohmann::json StateStore::read_doc(const std::string& stable_id) {
+    std::string why;
+    const auto text = read_file(stable_id, &why);
+    if (!text) return nullptr;
+    nlohmann::json doc = nlohmann::json::parse(*text, nullptr, /*allow_exceptions=*/false);
+    if (!doc.is_object() || doc.value("format", "") != kFormat ||
+        doc.value("version", 0) != kFormatVersion || doc.value("stable_id", "") != stable_id)
+        return nullptr;
+    return doc;
+}
+
+nlohmann::json StateStore::load_calibration(const std::string& stable_id) {
+    const nlohmann::json doc = read_doc(stable_id);
+    nlohmann::json cal = doc.is_object() ? doc.value("calibration", nlohmann::json()) : nullptr;
+    std::lock_guard lock(mu_);
+    calibration_[stable_id] = cal;
+    return cal;
+}
+
+// What the file holds unless load_calibration or save_calibration said so already.
+nlohmann::json StateStore::cached_calibration(const std::string& stable_id) {
+    {
+        std::lock_guard lock(mu_);
+        const auto it = calibration_.find(stable_id);
+        if (it != calibration_.end()) return it->second;
+    }
+    return load_calibration(stable_id);
+}
+
+void StateStore::save_calibration(const std::string& stable_id, const nlohmann::json& calibration) {
+    if (is_protected(stable_id))
+        throw std::runtime_error(path_for(stable_id) + " could not be read; not overwritten");
+    nlohmann::json doc = read_doc(stable_id);
+    if (!doc.is_object())
+        doc = {{"format", kFormat}, {"version", kFormatVersion}, {"stable_id", stable_id}};
+    if (calibration.is_null())
+        doc.erase("calibration");
+    else
+        doc["calibration"] = calibration;
+    write_doc(stable_id, doc);
+    std::lock_guard lock(mu_);
+    calibration_[stable_id] = calibration;
+}
+
 std::string StateStore::load_device(const std::string& stable_id) {
     std::string why;
     const auto text = read_file(stable_id, &why);
@@ -189,7 +241,11 @@ std::optional<est::State> StateStore::load(const std::string& stable_id, std::st
             return bad("unsupported version " + doc.value("version", nlohmann::json()).dump());
         if (doc.value("stable_id", "") != stable_id)
             return bad("belongs to device '" + doc.value("stable_id", "") + "'");
-        if (!doc.contains("estimator")) return bad("no estimator state");
+        if (!doc.contains("estimator")) {
+            // A calibration stored before the device had any estimator state to save.
+            if (doc.contains("calibration")) return std::nullopt;
+            return bad("no estimator state");
+        }
         return est::state_from_json(doc["estimator"]);
     } catch (const std::exception& e) {
         // A wrongly typed field or a state the estimator refuses: the file is not ours to trust.

@@ -3,10 +3,13 @@
 // crash leaves either the old or the new file, never a torn one.
 #pragma once
 
+#include <map>
 #include <mutex>
 #include <optional>
 #include <set>
 #include <string>
+
+#include <nlohmann/json.hpp>
 
 #include "estimator/state.hpp"
 
@@ -31,16 +34,27 @@ public:
     /// FIFO in its place) is remembered: save() then leaves it alone instead of overwriting it.
     std::optional<est::State> load(const std::string& stable_id, std::string* problem);
 
+    /// The file's "calibration" object (daemon/calibration_store), null when there is none
+    /// or the file is not a good one.
+    nlohmann::json load_calibration(const std::string& stable_id);
+    /// Writes `calibration` (null: removes it) into the file, keeping the estimator state;
+    /// save() keeps it too. Throws std::system_error like save().
+    void save_calibration(const std::string& stable_id, const nlohmann::json& calibration);
+
     std::string path_for(const std::string& stable_id) const;
     const std::string& dir() const { return dir_; }
 
 private:
     std::optional<std::string> read_file(const std::string& stable_id, std::string* problem);
     bool is_protected(const std::string& stable_id) const;
+    nlohmann::json read_doc(const std::string& stable_id);
+    nlohmann::json cached_calibration(const std::string& stable_id);
+    void write_doc(const std::string& stable_id, const nlohmann::json& doc);
 
     std::string dir_;
     mutable std::mutex mu_;            // load and save run on several threads
     std::set<std::string> protected_;  // ids whose file we could not read: never overwritten
+    std::map<std::string, nlohmann::json> calibration_;  // what save() writes back, per id
 };
 
 }  // namespace imud

@@ -13,6 +13,7 @@ add_library(imud_estimator STATIC
   mag_reference.cpp
   hybrid.cpp
   mag_calibration.cpp
+  accel_calibration.cpp
   metrics.cpp
   allan.cpp
   geomag/decimal_year.cpp

@@ -35,12 +35,14 @@ const char* json_type_name(const nlohmann::json& j) { return j.type_name(); }
 
 const std::vector<std::string_view>& request_names() {
     static const std::vector<std::string_view> names{
-        "VERSION", "DEVICES", "WATCH", "POLL", "BIAS", "GET", "SET", "RESET", "ADD", "REMOVE"};
+        "VERSION", "DEVICES", "WATCH", "POLL",   "BIAS",      "GET",
+        "SET",     "RESET",   "ADD",   "REMOVE", "CALIBRATE", "CALIBRATION"};
     return names;
 }
 
 bool is_privileged_request(std::string_view name) {
-    return name == "SET" || name == "RESET" || name == "ADD" || name == "REMOVE";
+    return name == "SET" || name == "RESET" || name == "ADD" || name == "REMOVE" ||
+           name == "CALIBRATE" || name == "CALIBRATION";
 }
 
 std::variant<Request, std::string> parse_request(std::string_view line, std::size_t max_bytes) {

@@ -16,6 +16,7 @@ add_executable(estimator_tests
   wmm_test.cpp
   decimal_year_test.cpp
   allan_test.cpp
+  accel_calibration_test.cpp
 )
 target_link_libraries(estimator_tests PRIVATE imud_estimator_dev GTest::gtest_main)
 # The real-data tests read IMUD_DATA_DIR from the environment, else the compiled-in cache value.
