@@ -34,8 +34,9 @@ std::vector<Eigen::Vector3d> six_faces() {
 // Faces tilted by a few degrees (a hand-held pose is never exact).
 std::vector<Eigen::Vector3d> tilted_faces() {
     auto faces = six_faces();
-    for (std::size_t i = 0; i < faces.size(); ++i)
-        faces[i] += Eigen::Vector3d(0.03 * (i % 3), -0.02 * (i % 2), 0.04 * ((i + 1) % 2));
+    const std::vector<Eigen::Vector3d> tilt{{0.03, 0, 0.04},  {0, -0.02, 0},   {0.04, 0.03, 0},
+                                            {0, 0.02, -0.03}, {0.01, 0, 0.05}, {-0.04, 0, 0.02}};
+    for (std::size_t i = 0; i < faces.size(); ++i) faces[i] += tilt[i];
     return faces;
 }
 

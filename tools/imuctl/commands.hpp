@@ -46,5 +46,7 @@ void register_status(CLI::App& app, GlobalOptions& g);
 void register_record(CLI::App& app, GlobalOptions& g);
 void register_add_remove(CLI::App& app, GlobalOptions& g);
 void register_hotplug(CLI::App& app, GlobalOptions& g);
+void register_calibrate(CLI::App& app, GlobalOptions& g);
+void register_calibration(CLI::App& app, GlobalOptions& g);
 
 }  // namespace imuctl
