@@ -2,6 +2,7 @@
 // determines the stream; the trajectory has its own generator so noise settings don't move it.
 #include "devices/sim/sim_model.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -62,7 +63,17 @@ std::int64_t integral_period_ns(double rate_hz) {
 }
 
 constexpr double kTwoPi = 2 * std::numbers::pi;
-constexpr double kForever = 1e15;  // [s], a rest that never ends ("still")
+constexpr double kForever = 1e15;      // [s], a rest that never ends ("still")
+constexpr double kFaceTurnTime = 1.5;  // [s], profile faces: from one face to the next
+
+// Profile faces: the sensor axis that points up, in turn.
+constexpr std::array<Vec3d, 6> kFaceUps{
+    {{0, 0, 1}, {0, 0, -1}, {1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}}};
+
+Vec3d cross3(const Vec3d& a, const Vec3d& b) {
+    return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+}
+double norm3(const Vec3d& v) { return std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]); }
 
 }  // namespace
 
@@ -71,8 +82,14 @@ void SimConfig::validate() const {
         if (!ok) throw std::invalid_argument("sim: " + what);
     };
     need(rate_hz >= 1 && rate_hz <= 8000, "rate_hz must be in [1, 8000]");
-    need(profile == "still" || profile == "turns" || profile == "mixed" || profile == "motion",
-         "profile must be still, turns, mixed or motion, got '" + profile + "'");
+    need(profile == "still" || profile == "turns" || profile == "mixed" || profile == "motion" ||
+             profile == "faces" || profile == "tumble",
+         "profile must be still, turns, mixed, motion, faces or tumble, got '" + profile + "'");
+    need(face_time_s >= 0.5, "face_time_s must be >= 0.5");
+    for (int i = 0; i < 3; ++i)
+        need(accel_scale[i] > 0.1 && accel_scale[i] < 10 && mag_scale[i] > 0.1 &&
+                 mag_scale[i] < 10 && std::isfinite(mag_hard_iron_ut[i]),
+             "scale factors must be in (0.1, 10), the hard iron finite");
     need(!has_mag || (mag_rate_hz >= 0.1 && mag_rate_hz <= 8000),
          "mag_rate_hz must be in [0.1, 8000]");
     need(std::isfinite(temp_start_c) && std::isfinite(temp_rise_c) &&
@@ -106,7 +123,8 @@ SimModel::SimModel(const SimConfig& config)
     // Start with a rest so estimators can initialise, as with a real device on a desk.
     next_is_rest_ = true;
     start_segment(0);
-    if (cfg_.profile != "still" && cfg_.profile != "motion")
+    if (cfg_.profile != "still" && cfg_.profile != "motion" && cfg_.profile != "faces" &&
+        cfg_.profile != "tumble")
         seg_len_s_ = uniform(path_rng_, 10, 30);
     if (cfg_.mag_disturbance) schedule_disturbance(0);
     // The instability part starts in its stationary distribution, like a bias at power-on.
@@ -120,6 +138,25 @@ SimModel::SimModel(const SimConfig& config)
 void SimModel::start_segment(double t_s) {
     seg_start_s_ = t_s;
     const std::string& p = cfg_.profile;
+    if (p == "tumble") {
+        // Three incommensurate sines per axis: the attitude wanders over the whole sphere.
+        seg_ = Segment::motion;
+        seg_len_s_ = kForever;
+        seg_ramp_s_ = 0;
+        rate_sines_ = {{{{{1.0, 0.05, 0}, {0.3, 0.31, 1}}},
+                        {{{0.8, 0.07, 2}, {0.3, 0.23, 0.5}}},
+                        {{{0.6, 0.11, 4}, {0.2, 0.37, 3}}}}};
+        acc_sines_ = {};
+        return;
+    }
+    if (p == "faces") {
+        seg_ = next_is_rest_ ? Segment::rest : Segment::face_turn;
+        next_is_rest_ = seg_ != Segment::rest;
+        seg_ramp_s_ = 0;
+        seg_len_s_ = seg_ == Segment::rest ? cfg_.face_time_s : kFaceTurnTime;
+        if (seg_ == Segment::face_turn) start_face_turn();
+        return;
+    }
     if (p == "still") {
         seg_ = Segment::rest;
     } else if (p == "motion") {
@@ -148,6 +185,7 @@ void SimModel::start_segment(double t_s) {
             turn_rate_ = sign * uniform(path_rng_, 0.5, 5) * kDegToRad;
             break;
         }
+        case Segment::face_turn: break;  // profile faces only, above
         case Segment::motion:
             seg_len_s_ = uniform(path_rng_, 3, 20);
             seg_ramp_s_ = std::min(0.5, seg_len_s_ / 4);
@@ -184,8 +222,26 @@ double SimModel::window(double t_s) const {
     return 1;
 }
 
+// The next face up: q ⊗ r with r turning the next up axis u onto today's up direction v
+// (both in the sensor frame), at a constant body rate over kFaceTurnTime.
+void SimModel::start_face_turn() {
+    face_ = (face_ + 1) % 6;
+    const Vec3d u = kFaceUps[static_cast<std::size_t>(face_)];
+    const Vec3d v = rotate_inv(q_, Vec3d{0, 0, 1});
+    Vec3d axis = cross3(u, v);
+    const double dot = u[0] * v[0] + u[1] * v[1] + u[2] * v[2];
+    double angle = std::acos(std::clamp(dot, -1.0, 1.0));
+    if (norm3(axis) < 0.1) {  // about 180°: any axis across u will do
+        axis = cross3(u, std::fabs(u[0]) < 0.9 ? Vec3d{1, 0, 0} : Vec3d{0, 1, 0});
+        angle = std::numbers::pi;
+    }
+    const double n = norm3(axis);
+    for (int i = 0; i < 3; ++i) face_rate_[i] = axis[i] / n * angle / kFaceTurnTime;
+}
+
 Vec3d SimModel::body_rate(double t_s) const {
     Vec3d w{};
+    if (seg_ == Segment::face_turn) return face_rate_;
     if (seg_ != Segment::motion) return w;
     const double u = t_s - seg_start_s_;
     const double win = window(t_s);
@@ -273,7 +329,8 @@ Sample SimModel::next() {
     for (int i = 0; i < 3; ++i) s.gyr[i] = w[i] + bias[i] + gyr_sd * normal_(noise_rng_);
     const Vec3d f = rotate_inv(q_, Vec3d{lin[0], lin[1], lin[2] + kStandardGravity});
     for (int i = 0; i < 3; ++i)
-        s.acc[i] = f[i] + cfg_.accel_bias_m_s2[i] + acc_sd * normal_(noise_rng_);
+        s.acc[i] =
+            cfg_.accel_scale[i] * f[i] + cfg_.accel_bias_m_s2[i] + acc_sd * normal_(noise_rng_);
     s.valid = kHasGyr | kHasAcc | kHasTemp;
 
     const Vec3d dist = disturbance(t);
@@ -292,7 +349,9 @@ Sample SimModel::next() {
             const Vec3d b_enu{dist[0], cfg_.mag_field_ut * std::cos(dip) + dist[1],
                               -cfg_.mag_field_ut * std::sin(dip) + dist[2]};
             const Vec3d m = rotate_inv(q_, b_enu);
-            for (int i = 0; i < 3; ++i) s.mag[i] = m[i] + cfg_.mag_noise_ut * normal_(noise_rng_);
+            for (int i = 0; i < 3; ++i)
+                s.mag[i] = cfg_.mag_scale[i] * m[i] + cfg_.mag_hard_iron_ut[i] +
+                           cfg_.mag_noise_ut * normal_(noise_rng_);
             s.valid |= kHasMag;
         }
     }

@@ -25,7 +25,10 @@ struct SimConfig {
     std::uint64_t seed = 1;  ///< same seed (and config) → identical samples
     /// Gyroscope bias at temp_start_c [rad/s] (0.3, -0.2, 0.5) deg/s.
     Vec3d bias_rad_s{0.3 * kDegToRad, -0.2 * kDegToRad, 0.5 * kDegToRad};
-    std::string profile = "mixed";  ///< still | turns | mixed | motion
+    /// still | turns | mixed | motion | faces (each of six faces up in turn, held still
+    /// face_time_s) | tumble (turning through every direction, for the magnetometer)
+    std::string profile = "mixed";
+    double face_time_s = 5;  ///< profile faces: how long each face stays up [s]
 
     bool has_mag = true;
     double mag_rate_hz = 100;      ///< magnetometer output rate [Hz]; capped at rate_hz
@@ -53,6 +56,11 @@ struct SimConfig {
     double bias_corr_time_s = 100;
     /// Constant accelerometer offset [m/s²].
     Vec3d accel_bias_m_s2{0.02, -0.03, 0.04};
+    /// Accelerometer scale factor per axis: raw = scale·true + bias [1].
+    Vec3d accel_scale{1, 1, 1};
+    /// Magnetometer hard iron [µT] and a diagonal soft iron: raw = scale·true + hard.
+    Vec3d mag_hard_iron_ut{0, 0, 0};
+    Vec3d mag_scale{1, 1, 1};
 
     /// Reads the `sim:` URI keys (documented in docs/devices.md). Throws UriError.
     static SimConfig from_uri(const DeviceUri& uri);
@@ -98,7 +106,7 @@ public:
     void set_mag_disturbance(bool on);
 
 private:
-    enum class Segment { rest, turn, motion };
+    enum class Segment { rest, turn, motion, face_turn };
     struct Sine {
         double amp = 0, freq_hz = 0, phase = 0;
     };
@@ -139,6 +147,9 @@ private:
     std::array<std::array<Sine, 2>, 3> rate_sines_{};  // per sensor axis
     std::array<Sine, 3> acc_sines_{};                  // per ENU axis
     bool next_is_rest_ = false;
+    int face_ = 0;       // profile faces: index of the face up (or turned to)
+    Vec3d face_rate_{};  // the constant body rate of a face_turn [rad/s]
+    void start_face_turn();
 
     double dist_start_s_ = 0, dist_len_s_ = 0;
     Vec3d dist_vec_ut_{};  // peak extra field, ENU

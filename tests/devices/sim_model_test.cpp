@@ -349,11 +349,83 @@ TEST(SimConfig, FromUriConvertsDegreesAndChecksKeys) {
     EXPECT_NE(err("sim:?rate=abc").find("rate: expected a number, got 'abc'"), std::string::npos);
     EXPECT_NE(err("sim:?rate=0").find("rate: 0 is out of range [1, 8000]"), std::string::npos);
     EXPECT_NE(err("sim:?bias=1,2").find("bias: expected three numbers"), std::string::npos);
-    EXPECT_NE(err("sim:?profile=dance").find("profile: expected still, turns, mixed or motion"),
+    EXPECT_NE(err("sim:?profile=dance")
+                  .find("profile: expected still, turns, mixed, motion, faces or tumble"),
               std::string::npos);
     EXPECT_NE(err("sim:?rat=5").find("unknown key 'rat'"), std::string::npos);
     EXPECT_NE(err("sim:/dev/x").find("sim takes no path"), std::string::npos);
     EXPECT_NE(err("sim:?temp_rise=5&temp_slope=-1").find("same sign"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace imud
+
+namespace imud {
+namespace {
+
+// profile=faces: each of the six faces up in turn, still for face_time; the accelerometer
+// shows the configured scale and offset on the axis that is up.
+TEST(SimModel, FacesProfileShowsSixStillFaces) {
+    SimConfig c;
+    c.rate_hz = 100;
+    c.profile = "faces";
+    c.face_time_s = 2;
+    c.accel_noise_density = 0;
+    c.accel_scale = {1.02, 0.97, 1.01};
+    c.accel_bias_m_s2 = {0.1, -0.2, 0.3};
+    SimModel m(c);
+    std::vector<Vec3d> still_acc;  // one reading from the middle of each face's rest
+    for (int k = 0; k < 6 * 350 && still_acc.size() < 6; ++k) {
+        const Sample s = m.next();
+        const double t = static_cast<double>(s.t_ns) * 1e-9;
+        const double cycle = std::fmod(t, 3.5);  // 2 s still + 1.5 s turning
+        if (m.truth().at_rest && cycle > 0.95 && cycle < 1.05 &&
+            (still_acc.empty() || t > 3.5 * static_cast<double>(still_acc.size())))
+            still_acc.push_back(s.acc);
+    }
+    ASSERT_EQ(still_acc.size(), 6u);
+    const int axis[6] = {2, 2, 0, 0, 1, 1};
+    const double sign[6] = {1, -1, 1, -1, 1, -1};
+    for (int f = 0; f < 6; ++f) {
+        const int a = axis[f];
+        // The start is tilted by about 2°: cos 2° of g, so 0.01 m/s² of slack.
+        EXPECT_NEAR(still_acc[f][a],
+                    sign[f] * c.accel_scale[a] * kStandardGravity + c.accel_bias_m_s2[a],
+                    0.02 * kStandardGravity)
+            << "face " << f;
+        EXPECT_GT(sign[f] * (still_acc[f][a] - c.accel_bias_m_s2[a]),
+                  0.99 * kStandardGravity * c.accel_scale[a] - 0.1);
+    }
+}
+
+TEST(SimModel, MagHardIronAndScaleAreApplied) {
+    SimConfig c;
+    c.profile = "still";
+    c.mag_noise_ut = 0;
+    SimModel plain(c);
+    c.mag_hard_iron_ut = {10, -20, 5};
+    c.mag_scale = {1.1, 1, 0.9};
+    SimModel biased(c);
+    for (int k = 0; k < 20; ++k) {
+        const Sample a = plain.next(), b = biased.next();
+        if (!a.has(kHasMag)) continue;
+        for (int i = 0; i < 3; ++i)
+            EXPECT_NEAR(b.mag[i], c.mag_scale[i] * a.mag[i] + c.mag_hard_iron_ut[i], 1e-9);
+    }
+}
+
+TEST(SimConfig, CalibrationTruthKeys) {
+    const SimConfig c = SimConfig::from_uri(DeviceUri::parse(
+        "sim:?profile=faces&face_time=3&accel_scale=1.01,0.99,1&accel_bias=0.1,0,-0.1&"
+        "mag_hard=5,6,7&mag_scale=1,1.05,1"));
+    EXPECT_EQ(c.profile, "faces");
+    EXPECT_DOUBLE_EQ(c.face_time_s, 3);
+    EXPECT_DOUBLE_EQ(c.accel_scale[0], 1.01);
+    EXPECT_DOUBLE_EQ(c.accel_bias_m_s2[2], -0.1);
+    EXPECT_DOUBLE_EQ(c.mag_hard_iron_ut[1], 6);
+    EXPECT_DOUBLE_EQ(c.mag_scale[1], 1.05);
+    EXPECT_THROW(SimConfig::from_uri(DeviceUri::parse("sim:?accel_scale=0,1,1")), UriError);
+    EXPECT_NO_THROW(SimConfig::from_uri(DeviceUri::parse("sim:?profile=tumble")));
 }
 
 }  // namespace

@@ -146,12 +146,25 @@ void run_accel(const GlobalOptions& g, const AccelOptions& o) {
         std::cout << stored.dump() << "\n";
         return;
     }
+    // Six poses fit six unknowns exactly: the fit's own residual says little. The pose the
+    // device is in now, raw and corrected, does.
+    const auto now =
+        ask_long(*c,
+                 request_line("CALIBRATE",
+                              {{"device", dev}, {"sensor", "accel"}, {"seconds", kChunkSeconds}}),
+                 "CALIBRATE", kChunkSeconds);
+    const Eigen::Vector3d raw = vec3(now["acc_mean"]);
+    const double before = std::fabs(raw.norm() - imud::kStandardGravity);
+    const double after =
+        std::fabs(imud::est::apply_accel_calibration(*fit, raw).norm() - imud::kStandardGravity);
     const auto& a = stored["calibration"]["accel"];
     std::cout << "accelerometer of " << dev << ": offset " << vec_text(a["offset"], 4)
               << " m/s², scale " << vec_text(a["scale"], 5)
               << (fit->cross_axis ? ", with cross-axis terms" : "") << "\n"
               << "|g| error over the six poses: " << fit->error_before << " m/s² before, "
-              << fit->residual << " m/s² after; stored and applied\n";
+              << fit->residual << " m/s² after the fit\n"
+              << "|g| error now: " << before << " m/s² raw, " << after
+              << " m/s² calibrated; stored and applied\n";
 }
 
 }  // namespace
