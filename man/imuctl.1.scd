@@ -258,6 +258,69 @@ or removing when the daemon has already stopped prints a note and exits 0. A
 node without *IMUD_URI* exits 3; a URI the daemon refuses, or a caller
 without the privilege, exits 5.
 
+## imuctl calibrate gyro
+
+*imuctl calibrate gyro* [_DEVICE_] [*--seconds* _S_]
+
+Asks the daemon to treat the next _S_ seconds (default 5) as a known rest
+(*?CALIBRATE*, privileged): the device must lie still meanwhile. Prints the
+measured bias per axis in deg/s and its σ (the spread over √samples; 0.007 deg/s
+for 2 s of a 0.01 deg/s/√Hz gyro at 1 kHz). The bias is stored with the
+device's calibration and becomes its estimator's bias estimate at once. If the
+device moved (its gyro or accelerometer spread beyond the rest thresholds
+*rest_th_gyr*, *rest_th_acc*, or a mean rate beyond *bias_clip*), nothing is
+stored and imuctl exits 5 with the reason. _DEVICE_ may be left out when the
+daemon has only one.
+
+## imuctl calibrate accel
+
+*imuctl calibrate accel* [_DEVICE_] [*-y*] [*--pose-seconds* _S_] [*--timeout* _S_]
+
+Guided six-position accelerometer calibration. The terminal names the face to
+put up (*+Z up*, *-Z up*, *+X up*, ...: the sensor axis that points to the
+sky), waits for Enter, then shows a progress bar while the daemon sends half a
+second of raw data at a time (*?CALIBRATE* with *sensor* accel). A pose counts
+when it has been still (both spreads within the rest thresholds) for
+*--pose-seconds* (default 3), stays within 0.1 m/s² throughout, lies within
+about 25° of a face and is a face not done yet: any remaining face is taken, so
+the order does not matter. After six poses it fits offset and scale per axis
+(and cross-axis terms when the poses are well conditioned for them, which takes
+more than nine poses, so never from the six alone), stores the result
+(*?CALIBRATION*) and prints the |g| error before and after: over the six poses,
+and for the pose the device is in now. The daemon applies the correction to
+every accelerometer sample, in the sensor frame, before the mount and the
+estimator. Poses that do not pin down every axis are refused (exit 5).
+
+When stdin is not a terminal, or with *-y*/*--yes*, it does not wait for Enter:
+it takes each new still pose as it comes (for tests, or a turntable).
+*--timeout* (default 300 s) bounds the whole run.
+
+## imuctl calibrate mag
+
+*imuctl calibrate mag* [_DEVICE_] *--live* [*--seconds* _S_]
+
+Collects the raw magnetometer readings for _S_ seconds (default 30) while you
+turn the device slowly through every direction, with a progress bar and the
+coverage of the sphere (how many of 20 evenly spread directions the readings
+have reached). Then fits hard and soft iron (the ellipsoid fit of
+*calibrate-mag*), prints the hard iron, the field strength, the residual and
+the coverage, stores it (*?CALIBRATION*) and the daemon applies it at once as
+the device's mag_\* parameters, unless imud.conf sets them (*imud.conf*(5)).
+Less than 12 of 20 directions, a field outside 1-1000 µT or a residual above
+10 % of the field are refused (exit 5). The offline *imuctl calibrate-mag FILE*
+is unchanged.
+
+## imuctl calibration
+
+*imuctl calibration* [_DEVICE_] [*--reset* [*--sensor* gyro|accel|mag]]
+
+Shows what the daemon has stored for a device (privileged): gyro bias and σ,
+accelerometer offset, scale and |g| error, magnetometer hard iron, field and
+residual, each with its time; *--json* prints the *CALIBRATION* object.
+*--reset* forgets it (or only one sensor's); the stored gyro bias stays the
+estimator's current estimate until it learns another, the accelerometer
+correction and mag parameters are dropped at once.
+
 # OFFLINE COMMANDS
 
 An IMU log is a CSV file with the columns *t_s*, *gyr_x_rad_s*,

@@ -93,7 +93,9 @@ stream resumes. Other clients are not affected.
 
 # PRIVILEGES
 
-*?SET*, *?RESET*, *?ADD* and *?REMOVE* change the daemon. They are accepted
+*?SET*, *?RESET*, *?ADD*, *?REMOVE*, *?CALIBRATE* and *?CALIBRATION* change
+the daemon (or, for *?CALIBRATION* without changes, show what only a
+privileged peer may change). They are accepted
 only from a peer (as the kernel reports it, SO_PEERCRED) that is root, has the
 daemon's own uid, or belongs to the configured *group* (as its primary group
 or a supplementary one). Others get *ERROR* "permission denied: SET needs root
@@ -408,6 +410,141 @@ a *DEVICE* object with "event":"add"; watching clients get it as an event too.
 *{"device":"PATH"}* (required; the URI or stable id work too): stops the
 device and saves its estimator state. Reply: a *DEVICE* object with
 "event":"remove" and "state":"stopped".
+
+## ?CALIBRATE (privileged)
+
+Collects the raw samples of one device (sensor frame: before the stored
+calibration and the mount) for a span of the samples' own time stamps, on a
+worker thread: the reply comes when the span is over, other clients are served
+meanwhile. With *"sensor":"gyro"* the span is taken as a known rest: the mean
+gyro rate is the bias, stored with the device's calibration (see
+*?CALIBRATION*) and set as its estimator's bias estimate and variance (method
+*hybrid*) at once. The rest is refused with an *ERROR* naming the reason when the
+gyro or accelerometer spread (the RMS of each axis' standard deviation) is
+beyond the device's *rest_th_gyr* / *rest_th_acc*, or the mean rate beyond
+*bias_clip*: "?CALIBRATE gyro: 'sim0' moved: gyro spread 31.2 deg/s >
+rest_th_gyr 2 deg/s; keep it still and try again". With *"accel"* or *"mag"*
+nothing is stored: the reply carries the chunk's statistics (and the raw
+magnetometer readings) for a client's own fit (*imuctl calibrate accel*, *mag*),
+which it stores with *?CALIBRATION*.
+
+[[ *Name*
+:[ *Always?*
+:[ *Type*
+:< *Description*
+|  device
+:  Yes
+:  string
+:  the device
+|  sensor
+:  Yes
+:  string
+:  "gyro", "accel" or "mag"
+|  seconds
+:  No
+:  number
+:  span, 0.1 to 600 s; default 5 for gyro, 1 otherwise
+
+Reply: a *CALIBRATE* object. A device that sends nothing for the span and 3 s
+more is an *ERROR*.
+
+[[ *Name*
+:[ *Always?*
+:[ *Type*
+:< *Description*
+|  class, device, sensor
+:  Yes
+:  string
+:  "CALIBRATE", the device's path, the sensor asked for
+|  seconds, samples
+:  Yes
+:  number
+:  the span covered [s]; samples with gyro and accelerometer in it
+|  bias, sigma
+:  gyro
+:  array
+:  the bias [deg/s] per axis and its 1-σ (the spread over √samples) [deg/s]
+|  stored
+:  gyro
+:  boolean
+:  true: stored and applied
+|  acc_mean, acc_std
+:  accel, mag
+:  array
+:  raw accelerometer mean and standard deviation per axis [m/s²]
+|  gyro_mean, gyro_std
+:  accel, mag
+:  array
+:  the same for the gyro [deg/s]
+|  still
+:  accel, mag
+:  boolean
+:  both spreads within the rest thresholds
+|  mag
+:  mag
+:  array
+:  the raw magnetometer readings [[x,y,z],...] [µT], at most 2000
+
+```
+?CALIBRATE={"device":"sim0","sensor":"gyro","seconds":2};
+{"class":"CALIBRATE","device":"sim0","sensor":"gyro","seconds":2.0,
+ "samples":2001,"bias":[0.494,-0.308,0.217],"sigma":[0.0071,0.0071,0.0071],
+ "stored":true}
+```
+
+## ?CALIBRATION (privileged)
+
+Shows, stores or forgets a device's calibration. It lives in the device's
+state file (under its stable id, written atomically like the estimator state),
+as a versioned object, so it follows the device across restarts and re-plugs.
+It is applied as soon as it is stored and whenever the device opens: the
+accelerometer correction to every sample in the sensor frame, before the mount
+(so the *IMU* lines carry corrected *acc*); the magnetometer calibration, turned
+into the body frame, as the estimator's *mag_hard_\** and *mag_soft_\**
+parameters, unless imud.conf sets any of these for the device (see
+*imud.conf*(5): the file wins); the gyro bias as the estimator's starting bias
+when no estimator state was restored, and after *?RESET*.
+
+[[ *Name*
+:[ *Always?*
+:[ *Type*
+:< *Description*
+|  device
+:  Yes
+:  string
+:  the device
+|  reset
+:  No
+:  boolean
+:  true: forget the calibration (all of it, or *sensor*'s)
+|  sensor
+:  No
+:  string
+:  with *reset*: "gyro", "accel" or "mag"
+|  accel
+:  No
+:  object
+:  store an accelerometer calibration: *offset* [m/s²], *scale* (per-axis sensitivity), *cross* (optional 3×3, the off-diagonal sensitivities), *residual*, *error_before* [m/s²]; raw = K·true + offset, K = diag(scale) + cross
+|  mag
+:  No
+:  object
+:  store a magnetometer calibration: *hard_iron* [µT], *soft_iron* (3×3), *residual*, *field_ut* [µT]; calibrated = soft_iron·(raw − hard_iron), sensor frame
+
+Reply: a *CALIBRATION* object: *device*, *stable_id*, *mag_overridden* (true:
+imud.conf's mag_\* values are used instead of the stored ones) and
+*calibration*: *{"version":1}* plus *gyro* (*bias*, *sigma* [deg/s],
+*seconds*, *time*), *accel* and *mag* (the fields above, with *time*) for
+what is stored. *time* is the UTC ISO 8601 time of the calibration. A malformed
+object (a wrong type, a scale outside (0.5, 2), a singular matrix) is an
+*ERROR* and changes nothing.
+
+```
+?CALIBRATION={"device":"sim0"};
+{"class":"CALIBRATION","device":"sim0","stable_id":"sim-1",
+ "mag_overridden":false,"calibration":{"version":1,"gyro":{"bias":[0.494,
+ -0.308,0.217],"sigma":[0.0071,0.0071,0.0071],"seconds":2.0,
+ "time":"2026-12-21T20:02:47Z"}}}
+```
 
 # REPORTS
 

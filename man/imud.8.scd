@@ -206,7 +206,9 @@ _/var/lib/imud/<id>.json_
 	("imud-estimator-state"), *version* (1), *stable_id*, *method* and
 	*estimator*, and *device* where the device has a state of its own (the
 	BNO055's calibration profile, "bno055-calib:" and 44 hex digits), given
-	back to the device before it opens. Written every *save_interval_s* seconds, when a device is
+	back to the device before it opens, and *calibration* where one was
+	stored by *imuctl calibrate* (a versioned object, *imud-protocol*(7),
+	?CALIBRATION; written at once, with the same atomic write). Written every *save_interval_s* seconds, when a device is
 	removed and at stop, atomically (temporary file, fsync, rename), so a
 	crash leaves the old or the new file. A corrupt or foreign file, one that
 	cannot be read (permissions), a directory, FIFO or device node in its

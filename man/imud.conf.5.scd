@@ -159,6 +159,18 @@ default, then the top-level *[estimator]* table, then *--param*, then the
 device's own *[device.estimator]* table. *rate_hz* is set from the device's
 nominal rate before any of them.
 
+## Stored calibration and the file
+
+A calibration stored by *imuctl calibrate* (*imuctl*(1); kept in the device's
+state file) sets the device's *mag_hard_\** and *mag_soft_\** parameters when
+the device opens and whenever it is stored. A value set in this file wins: if
+the top-level *[estimator]*, *--param* or the device's *[device.estimator]* sets
+any *mag_hard_\** or *mag_soft_\** key, the stored magnetometer calibration
+is kept but not applied (*imuctl calibration* says so), and the file's values
+are used as they are. Remove those keys to use the stored one. The stored
+accelerometer correction and gyro bias have no keys here and always apply
+(*imuctl calibration --reset* forgets them).
+
 # BODY FRAME AND MOUNT PRESETS
 
 imud's body frame is that of its estimator: *x right, y forward, z up*. At

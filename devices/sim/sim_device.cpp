@@ -12,7 +12,7 @@
 namespace imud {
 namespace {
 
-const std::vector<std::string> kProfiles{"still", "turns", "mixed", "motion"};
+const std::vector<std::string> kProfiles{"still", "turns", "mixed", "motion", "faces", "tumble"};
 
 }  // namespace
 
@@ -96,7 +96,9 @@ std::vector<ControlInfo> SimDevice::controls() const {
     profile.type = ControlInfo::Type::menu;
     profile.menu = kProfiles;
     profile.def = initial_.profile;
-    profile.doc = "simulated motion: still, turns (slow about the vertical), mixed, motion";
+    profile.doc =
+        "simulated motion: still, turns (slow about the vertical), mixed, motion, faces (six faces "
+        "up in turn), tumble (every direction)";
     ControlInfo dist;
     dist.name = "mag_disturbance";
     dist.type = ControlInfo::Type::boolean;
