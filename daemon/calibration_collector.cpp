@@ -59,6 +59,11 @@ void CalibrationCollector::cancel() {
     cv_.notify_all();
 }
 
+bool CalibrationCollector::cancelled() const {
+    std::lock_guard lock(mu_);
+    return cancelled_;
+}
+
 CollectedSamples CalibrationCollector::result() const {
     std::lock_guard lock(mu_);
     CollectedSamples r;

@@ -36,6 +36,7 @@ public:
     /// Until finished or cancelled, at most `timeout`; true when finished.
     bool wait(std::chrono::milliseconds timeout);
     void cancel();
+    bool cancelled() const;
     CollectedSamples result() const;
 
 private:

@@ -116,7 +116,9 @@ json calibration_reply(const DeviceManager::CalibrationView& v) {
 
 CalibrationRequests::CalibrationRequests(DeviceManager& devices) : devices_(devices) {}
 
-CalibrationRequests::~CalibrationRequests() {
+CalibrationRequests::~CalibrationRequests() { stop(); }
+
+void CalibrationRequests::stop() {
     {
         std::lock_guard lock(mu_);
         for (const auto& w : active_)
@@ -127,6 +129,16 @@ CalibrationRequests::~CalibrationRequests() {
 
 bool CalibrationRequests::handle_later(const ipc::Request& r, const ipc::Reply& reply) {
     if (r.name != "CALIBRATE" && r.name != "CALIBRATION") return false;
+    // Showing only reads the table: answered at once, not behind another client's collection.
+    if (r.name == "CALIBRATION" && !r.args.contains("reset") && !r.args.contains("accel") &&
+        !r.args.contains("mag")) {
+        try {
+            reply(calibration(r));
+        } catch (const std::exception& e) {
+            reply({ipc::encode_error(e.what())});
+        }
+        return true;
+    }
     auto job = [this, r, reply] {
         try {
             reply(r.name == "CALIBRATE" ? calibrate(r) : calibration(r));
@@ -153,6 +165,9 @@ CollectedSamples CalibrationRequests::collect(const std::string& device, double 
     // The device's own clock decides when the span is over; a silent device ends it here.
     const auto limit = std::chrono::milliseconds(static_cast<long>(seconds * 1000) + 3000);
     if (!c->wait(limit)) {
+        if (c->cancelled())
+            throw CalibrationError("?CALIBRATE: cancelled: imud is stopping, or '" + device +
+                                   "' was removed");
         c->cancel();
         if (c->result().n == 0 && c->result().mag.empty())
             throw CalibrationError("?CALIBRATE: no samples from '" + device + "'");

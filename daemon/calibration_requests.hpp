@@ -23,7 +23,10 @@ namespace imud {
 class CalibrationRequests {
 public:
     explicit CalibrationRequests(DeviceManager& devices);
-    ~CalibrationRequests();  ///< cancels the collections in progress, joins the worker
+    ~CalibrationRequests();  ///< stop()
+    /// Cancels the collections in progress (their requests get an ERROR), joins the worker;
+    /// later requests are refused.
+    void stop();
     CalibrationRequests(const CalibrationRequests&) = delete;
     CalibrationRequests& operator=(const CalibrationRequests&) = delete;
 

@@ -186,6 +186,11 @@ void SlotCalibration::observe(const Sample& raw) {
     std::erase_if(collectors, [](const auto& c) { return c->finished(); });
 }
 
+void SlotCalibration::cancel_collections() {
+    for (const auto& c : collectors) c->cancel();
+    collectors.clear();
+}
+
 bool conf_sets_mag(const std::vector<const std::map<std::string, std::string>*>& settings) {
     for (const auto* m : settings)
         for (const auto& kv : *m)

@@ -72,6 +72,8 @@ struct SlotCalibration {
     Sample apply(const Sample& raw) const;
     /// Feeds the raw sample to every collection; forgets the finished ones.
     void observe(const Sample& raw);
+    /// The device is going away: its collections end now.
+    void cancel_collections();
 };
 
 /// True when these estimator settings (imud.conf's [estimator] or the device's own) set any

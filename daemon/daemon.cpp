@@ -365,8 +365,9 @@ int run_daemon(const CommandLine& cl) {
     log::info("stopping");
     usb_hotplug.reset();  // no more opens from USB events
     gpsd_position.reset();
-    opener.stop();         // nor from ?ADD (an open in progress completes first)
-    devices.remove_all();  // stops the device threads and saves every estimator state
+    opener.stop();               // nor from ?ADD (an open in progress completes first)
+    handler.stop_calibration();  // ?CALIBRATE collections end with an ERROR
+    devices.remove_all();        // stops the device threads and saves every estimator state
     running = false;
     queue.close();
     estimator.join();

@@ -210,6 +210,7 @@ bool DeviceManager::remove(const std::string& name) {
         Slot* s = find_locked(name);
         if (!s) return false;
         gone = std::move(slots_[s->id]);
+        gone->cal.cancel_collections();
     }
     gone->device->stop();
     if (store_) {

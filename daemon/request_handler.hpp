@@ -29,6 +29,9 @@ public:
     bool handle_later(const ipc::Request& r, const ipc::Peer& p, ipc::Reply reply) override;
     std::optional<double> device_rate(const std::string& device) override;
     std::string devices_line() override;
+    /// Ends ?CALIBRATE collections in progress and the calibration worker (at shutdown,
+    /// while the server still delivers their replies).
+    void stop_calibration() { calibration_.stop(); }
 
 private:
     std::vector<std::string> poll(const ipc::Request& r);

@@ -5,6 +5,7 @@ restart; --reset; refusals (motion, unprivileged peers, bad requests) that leave
 import json
 import math
 import os
+import time
 import unittest
 
 from imud_harness import Client, DaemonTest, wait_until
@@ -74,12 +75,13 @@ class AccelCalibration(DaemonTest):
         for meas, truth in zip(a["scale"], ACC_SCALE):
             self.assertLess(abs(meas - truth), 0.002, a)
         d.stop()
-        # Same sim (same stable id) lying still on its +Z face: the stored calibration is
-        # applied to every sample, so |acc| is g; the raw error would be ~0.4 m/s².
-        d2 = self.daemon(devices=["sim:?profile=still&temp_rise=0&" + ACC_TRUTH],
+        # Same sim (same stable id) lying still on its +Z face, without noise so that one IMU
+        # line tells: the stored calibration is applied to every sample, so |acc| is g to the
+        # fit's error (< 0.03 m/s²); the raw error is ~0.4 m/s².
+        d2 = self.daemon(devices=["sim:?profile=still&temp_rise=0&accel_noise=0&" + ACC_TRUTH],
                          state_dir=d.state_dir)
         self.assertIn("accel", calibration(d2)["calibration"])
-        self.assertLess(acc_norm_error(d2), 0.05)
+        self.assertLess(acc_norm_error(d2), 0.03)
         d2.imuctl("calibration", "--reset", "--sensor", "accel")
         self.assertNotIn("accel", calibration(d2)["calibration"])
         # Forgotten at once: the raw error comes back (the next samples, not the last one).
@@ -158,6 +160,22 @@ class StoredCalibration(DaemonTest):
             self.assertEqual(r.returncode, 5, r.stdout + r.stderr)
             self.assertIn("permission denied", r.stderr)
         self.assertEqual(c.request("?DEVICES;", "DEVICES")["devices"][0]["state"], "running")
+
+    def test_stop_during_a_collection_is_prompt(self):
+        d = self.daemon(devices=[STILL])
+        c = Client(d.socket)
+        c.send('?CALIBRATE={"device":"sim0","sensor":"gyro","seconds":120}')
+        # A round trip of another client: the server has read the request by then.
+        Client(d.socket).request("?DEVICES;", "DEVICES")
+        start = time.monotonic()
+        self.assertEqual(d.stop(), 0)
+        self.assertLess(time.monotonic() - start, 8)
+        # Its client got an answer before the socket closed (or the close itself).
+        try:
+            r = c.until("ERROR", timeout=2)
+            self.assertIn("stopping", r["message"])
+        except EOFError:
+            pass
 
 
 if __name__ == "__main__":
