@@ -246,8 +246,10 @@ void restore_calibration(StateStore& store, const std::string& stable_id, const 
         if (warning.empty()) warning = store.path_for(stable_id) + ": " + err.what() + "; ignored";
         return;
     }
-    apply_mag_params(c, m, p);
-    e.set_params(p);
+    if (c.stored.mag) {
+        apply_mag_params(c, m, p);
+        e.set_params(p);
+    }
     if (gyro_prior) apply_gyro_prior(c, m, e);
 }
 

@@ -550,9 +550,14 @@ void DeviceManager::set_calibration(const std::string& name, const DeviceCalibra
     std::lock_guard lock(mu_);
     Slot* s = find_locked(name);
     if (!s) throw std::invalid_argument("device '" + name + "' went away");
+    // Only a changed mag part touches the mag parameters (a ?SET of them stays otherwise).
+    const bool new_mag = calibration_to_json(s->cal.stored).value("mag", nlohmann::json()) !=
+                         calibration_to_json(c).value("mag", nlohmann::json());
     s->cal.stored = c;
-    apply_mag_params(s->cal, s->mount, s->params);
-    s->estimator.set_params(s->params);
+    if (new_mag) {
+        apply_mag_params(s->cal, s->mount, s->params);
+        s->estimator.set_params(s->params);
+    }
     if (new_gyro) apply_gyro_prior(s->cal, s->mount, s->estimator);
 }
 

@@ -116,6 +116,22 @@ class MagCalibration(DaemonTest):
         ctl = Client(d.socket).request('?GET={"device":"sim0","name":"mag_hard_x"}', "CONTROLS")
         self.assertEqual(ctl["controls"][0]["value"], 1.5)
 
+    def test_stored_mag_applied_after_restart_in_the_body_frame(self):
+        uri = "sim:?profile=still&mount=rot-z-90"
+        d = self.daemon(devices=[uri])
+        soft = [[1, 0, 0], [0, 1, 0], [0, 0, 1]]
+        line = '?CALIBRATION={"device":"sim0","mag":{"hard_iron":[9,2,3],"soft_iron":%s,' \
+               '"residual":0.1,"field_ut":48}}' % json.dumps(soft)
+        self.assertEqual(Client(d.socket).request(line, "CALIBRATION")["class"], "CALIBRATION")
+        d.stop()
+        d2 = self.daemon(devices=[uri], state_dir=d.state_dir)
+        ctl = Client(d2.socket).request('?GET={"device":"sim0"}', "CONTROLS")
+        values = {c["name"]: c["value"] for c in ctl["controls"]}
+        # Stored in the sensor frame; rot-z-90 turns sensor x to body y and sensor y to -x.
+        self.assertAlmostEqual(values["mag_hard_x"], -2)
+        self.assertAlmostEqual(values["mag_hard_y"], 9)
+        self.assertAlmostEqual(values["mag_hard_z"], 3)
+
 
 class StoredCalibration(DaemonTest):
     def test_survives_restart_and_reset_forgets(self):
