@@ -264,8 +264,8 @@ without the privilege, exits 5.
 
 Asks the daemon to treat the next _S_ seconds (default 5) as a known rest
 (*?CALIBRATE*, privileged): the device must lie still meanwhile. Prints the
-measured bias per axis in deg/s and its σ (the spread over √samples; 0.007 deg/s
-for 2 s of a 0.01 deg/s/√Hz gyro at 1 kHz). The bias is stored with the
+measured bias per axis in deg/s and its sigma (the spread divided by sqrt(samples); 0.007 deg/s
+for 2 s of a 0.01 deg/s/sqrt(Hz) gyro at 1 kHz). The bias is stored with the
 device's calibration and becomes its estimator's bias estimate at once. If the
 device moved (its gyro or accelerometer spread beyond the rest thresholds
 *rest_th_gyr*, *rest_th_acc*, or a mean rate beyond *bias_clip*), nothing is
@@ -281,8 +281,8 @@ put up (*+Z up*, *-Z up*, *+X up*, ...: the sensor axis that points to the
 sky), waits for Enter, then shows a progress bar while the daemon sends half a
 second of raw data at a time (*?CALIBRATE* with *sensor* accel). A pose counts
 when it has been still (both spreads within the rest thresholds) for
-*--pose-seconds* (default 3), stays within 0.1 m/s² throughout, lies within
-about 25° of a face and is a face not done yet: any remaining face is taken, so
+*--pose-seconds* (default 3), stays within 0.1 m/s2 throughout, lies within
+about 25 deg of a face and is a face not done yet: any remaining face is taken, so
 the order does not matter. After six poses it fits offset and scale per axis
 (and cross-axis terms when the poses are well conditioned for them, which takes
 more than nine poses, so never from the six alone), stores the result
@@ -306,7 +306,7 @@ have reached). Then fits hard and soft iron (the ellipsoid fit of
 *calibrate-mag*), prints the hard iron, the field strength, the residual and
 the coverage, stores it (*?CALIBRATION*) and the daemon applies it at once as
 the device's mag_\* parameters, unless imud.conf sets them (*imud.conf*(5)).
-Less than 12 of 20 directions, a field outside 1-1000 µT or a residual above
+Less than 12 of 20 directions, a field outside 1-1000 uT or a residual above
 10 % of the field are refused (exit 5). The offline *imuctl calibrate-mag FILE*
 is unchanged.
 
@@ -314,7 +314,7 @@ is unchanged.
 
 *imuctl calibration* [_DEVICE_] [*--reset* [*--sensor* gyro|accel|mag]]
 
-Shows what the daemon has stored for a device (privileged): gyro bias and σ,
+Shows what the daemon has stored for a device (privileged): gyro bias and sigma,
 accelerometer offset, scale and |g| error, magnetometer hard iron, field and
 residual, each with its time; *--json* prints the *CALIBRATION* object.
 *--reset* forgets it (or only one sensor's); the stored gyro bias stays the

@@ -463,7 +463,7 @@ more is an *ERROR*.
 |  bias, sigma
 :  gyro
 :  array
-:  the bias [deg/s] per axis and its 1-σ (the spread over √samples) [deg/s]
+:  the bias [deg/s] per axis and its 1-sigma (the spread divided by sqrt(samples)) [deg/s]
 |  stored
 :  gyro
 :  boolean
@@ -471,7 +471,7 @@ more is an *ERROR*.
 |  acc_mean, acc_std
 :  accel, mag
 :  array
-:  raw accelerometer mean and standard deviation per axis [m/s²]
+:  raw accelerometer mean and standard deviation per axis [m/s2]
 |  gyro_mean, gyro_std
 :  accel, mag
 :  array
@@ -483,7 +483,7 @@ more is an *ERROR*.
 |  mag
 :  mag
 :  array
-:  the raw magnetometer readings [[x,y,z],...] [µT], at most 2000
+:  the raw magnetometer readings [[x,y,z],...] [uT], at most 2000
 
 ```
 ?CALIBRATE={"device":"sim0","sensor":"gyro","seconds":2};
@@ -524,11 +524,11 @@ when no estimator state was restored, and after *?RESET*.
 |  accel
 :  No
 :  object
-:  store an accelerometer calibration: *offset* [m/s²], *scale* (per-axis sensitivity), *cross* (optional 3×3, the off-diagonal sensitivities), *residual*, *error_before* [m/s²]; raw = K·true + offset, K = diag(scale) + cross
+:  store an accelerometer calibration: *offset* [m/s2], *scale* (per-axis sensitivity), *cross* (optional 3x3, the off-diagonal sensitivities), *residual*, *error_before* [m/s2]; raw = K*true + offset, K = diag(scale) + cross
 |  mag
 :  No
 :  object
-:  store a magnetometer calibration: *hard_iron* [µT], *soft_iron* (3×3), *residual*, *field_ut* [µT]; calibrated = soft_iron·(raw − hard_iron), sensor frame
+:  store a magnetometer calibration: *hard_iron* [uT], *soft_iron* (3x3), *residual*, *field_ut* [uT]; calibrated = soft_iron*(raw - hard_iron), sensor frame
 
 Reply: a *CALIBRATION* object: *device*, *stable_id*, *mag_overridden* (true:
 imud.conf's mag_\* values are used instead of the stored ones) and
