@@ -62,6 +62,7 @@ void StateStore::save(const std::string& stable_id, const est::State& state,
                           {"method", method},
                           {"estimator", est::state_to_json(state)}};
     if (!device_state.empty()) doc["device"] = device_state;
+    std::lock_guard write_lock(write_mu_);
     const nlohmann::json cal = cached_calibration(stable_id);
     if (!cal.is_null()) doc["calibration"] = cal;
     write_doc(stable_id, doc);
@@ -198,6 +199,7 @@ nlohmann::json StateStore::cached_calibration(const std::string& stable_id) {
 void StateStore::save_calibration(const std::string& stable_id, const nlohmann::json& calibration) {
     if (is_protected(stable_id))
         throw std::runtime_error(path_for(stable_id) + " could not be read; not overwritten");
+    std::lock_guard write_lock(write_mu_);
     nlohmann::json doc = read_doc(stable_id);
     if (!doc.is_object())
         doc = {{"format", kFormat}, {"version", kFormatVersion}, {"stable_id", stable_id}};

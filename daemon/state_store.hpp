@@ -55,6 +55,8 @@ private:
     mutable std::mutex mu_;            // load and save run on several threads
     std::set<std::string> protected_;  // ids whose file we could not read: never overwritten
     std::map<std::string, nlohmann::json> calibration_;  // what save() writes back, per id
+    std::mutex write_mu_;  // one writer at a time: the temp file's name is per id, and a
+                           // calibration stored meanwhile must not be written over by save()
 };
 
 }  // namespace imud

@@ -36,6 +36,7 @@ const char* face_name(int face) {
 
 // The face whose axis points up, from a reading at rest (+g along the up axis), or -1.
 int face_of(const Eigen::Vector3d& acc) {
+    if (!(acc.norm() > 1)) return -1;  // no gravity to speak of (or not finite)
     const Eigen::Vector3d u = acc.normalized();
     int axis = 0;
     for (int i = 1; i < 3; ++i)
