@@ -274,7 +274,7 @@ daemon has only one.
 
 ## imuctl calibrate accel
 
-*imuctl calibrate accel* [_DEVICE_] [*-y*] [*--pose-seconds* _S_] [*--timeout* _S_]
+*imuctl calibrate accel* [_DEVICE_] [*-y*] [*--pose-seconds* _S_] [*--extra-poses* _N_] [*--timeout* _S_]
 
 Guided six-position accelerometer calibration. The terminal names the face to
 put up (*+Z up*, *-Z up*, *+X up*, ...: the sensor axis that points to the
@@ -283,9 +283,11 @@ second of raw data at a time (*?CALIBRATE* with *sensor* accel). A pose counts
 when it has been still (both spreads within the rest thresholds) for
 *--pose-seconds* (default 3), stays within 0.1 m/s2 throughout, lies within
 about 25 deg of a face and is a face not done yet: any remaining face is taken, so
-the order does not matter. After six poses it fits offset and scale per axis
-(and cross-axis terms when the poses are well conditioned for them, which takes
-more than nine poses, so never from the six alone), stores the result
+the order does not matter. After six poses (and *--extra-poses* _N_ more, default 0, still
+in any orientation at least 30 deg from every earlier one) it fits offset and
+scale per axis, and cross-axis terms when there are more than nine poses and
+they are well conditioned for them (so never from the six faces alone; with
+four extra poses or more, usually), stores the result
 (*?CALIBRATION*) and prints the |g| error before and after: over the six poses,
 and for the pose the device is in now. The daemon applies the correction to
 every accelerometer sample, in the sensor frame, before the mount and the

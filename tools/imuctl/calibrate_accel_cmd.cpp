@@ -23,6 +23,7 @@ struct AccelOptions {
     bool yes = false;
     double pose_seconds = 3;
     double timeout = 300;
+    int extra_poses = 0;
 };
 
 constexpr double kChunkSeconds = 0.5;
@@ -30,7 +31,8 @@ constexpr double kPoseDrift = 0.1;  // [m/s²] chunk means of one pose agree thi
 constexpr double kOnFace = 0.9;     // |cos| to the nearest axis: no more than ~25° off a face
 
 const char* face_name(int face) {
-    static const char* names[6] = {"+Z up", "-Z up", "+X up", "-X up", "+Y up", "-Y up"};
+    static const char* names[7] = {"+Z up", "-Z up", "+X up",     "-X up",
+                                   "+Y up", "-Y up", "extra pose"};
     return names[face];
 }
 
@@ -50,9 +52,32 @@ Eigen::Vector3d vec3(const nlohmann::json& j) {
     return {j[0].get<double>(), j[1].get<double>(), j[2].get<double>()};
 }
 
-// Collects chunks until `pose_seconds` of one still pose on a face not in `done`.
+constexpr int kFreePose = 6;                // an extra pose, any orientation
+constexpr double kMinPoseAngleCos = 0.866;  // extra poses: at least 30° from every earlier one
+
+// Why this still reading cannot be (part of) the next pose; "" when it can. `f` receives its
+// face (kFreePose for an extra pose).
+std::string pose_problem(const Eigen::Vector3d& mean, bool extra, const std::vector<bool>& done,
+                         const std::vector<Eigen::Vector3d>& poses, int& f) {
+    if (!(mean.norm() > 1)) return "no gravity in the reading";
+    if (extra) {
+        f = kFreePose;
+        for (const auto& p : poses)
+            if (p.normalized().dot(mean.normalized()) > kMinPoseAngleCos)
+                return "too close to an earlier pose: tilt it further";
+        return "";
+    }
+    f = face_of(mean);
+    if (f < 0) return "not on a face";
+    if (done[static_cast<std::size_t>(f)]) return std::string(face_name(f)) + " is done: turn it";
+    return "";
+}
+
+// Collects chunks until `pose_seconds` of one still pose: on a face not in `done`, or with
+// `extra` any orientation 30° from the earlier `poses`.
 std::pair<int, Eigen::Vector3d> collect_pose(imud::ipc::Client& c, const AccelOptions& o,
                                              const std::string& dev, const std::vector<bool>& done,
+                                             const std::vector<Eigen::Vector3d>& poses, bool extra,
                                              double& time_left) {
     const int needed = static_cast<int>(std::ceil(o.pose_seconds / kChunkSeconds));
     std::vector<Eigen::Vector3d> chunks;
@@ -63,17 +88,12 @@ std::pair<int, Eigen::Vector3d> collect_pose(imud::ipc::Client& c, const AccelOp
         const auto r = ask_long(c, req, "CALIBRATE", kChunkSeconds);
         time_left -= kChunkSeconds;
         const Eigen::Vector3d mean = vec3(r["acc_mean"]);
-        const int f = r.value("still", false) ? face_of(mean) : -1;
-        std::string note;
-        if (!r.value("still", false)) {
-            note = "moving: hold it still";
-        } else if (f < 0) {
-            note = "not on a face";
-        } else if (done[static_cast<std::size_t>(f)]) {
-            note = std::string(face_name(f)) + " is done: turn it";
-        } else if (!chunks.empty() && (f != face || (mean - chunks.front()).norm() > kPoseDrift)) {
+        int f = -1;
+        std::string note = r.value("still", false) ? pose_problem(mean, extra, done, poses, f)
+                                                   : "moving: hold it still";
+        if (note.empty() && !chunks.empty() &&
+            (f != face || (mean - chunks.front()).norm() > kPoseDrift))
             note = "it moved";
-        }
         if (!note.empty()) {
             chunks.clear();
             progress(0, note);
@@ -118,11 +138,16 @@ void run_accel(const GlobalOptions& g, const AccelOptions& o) {
     std::vector<bool> done(6, false);
     std::vector<Eigen::Vector3d> poses;
     double time_left = o.timeout;
-    for (int k = 0; k < 6; ++k) {
+    const int total = 6 + o.extra_poses;
+    for (int k = 0; k < total; ++k) {
+        const bool extra = k >= 6;
         int next = 0;
-        while (done[static_cast<std::size_t>(next)]) ++next;
-        std::cerr << "pose " << k + 1 << "/6: put " << dev << " down with " << face_name(next)
-                  << " (or any face not done yet) and keep it still";
+        while (!extra && done[static_cast<std::size_t>(next)]) ++next;
+        std::cerr << "pose " << k + 1 << "/" << total << ": put " << dev << " down "
+                  << (extra
+                          ? "tilted, at least 30 deg from every earlier pose,"
+                          : std::string("with ") + face_name(next) + " (or any face not done yet)")
+                  << " and keep it still";
         if (human) {
             std::cerr << "; press Enter when it lies still";
             std::string line;
@@ -130,8 +155,8 @@ void run_accel(const GlobalOptions& g, const AccelOptions& o) {
         } else {
             std::cerr << "\n";
         }
-        const auto [face, mean] = collect_pose(*c, o, dev, done, time_left);
-        done[static_cast<std::size_t>(face)] = true;
+        const auto [face, mean] = collect_pose(*c, o, dev, done, poses, extra, time_left);
+        if (!extra) done[static_cast<std::size_t>(face)] = true;
         poses.push_back(mean);
         std::cerr << "  " << face_name(face) << ": " << mean.x() << ", " << mean.y() << ", "
                   << mean.z() << " m/s²\n";
@@ -162,7 +187,7 @@ void run_accel(const GlobalOptions& g, const AccelOptions& o) {
     std::cout << "accelerometer of " << dev << ": offset " << vec_text(a["offset"], 4)
               << " m/s², scale " << vec_text(a["scale"], 5)
               << (fit->cross_axis ? ", with cross-axis terms" : "") << "\n"
-              << "|g| error over the six poses: " << fit->error_before << " m/s² before, "
+              << "|g| error over the poses: " << fit->error_before << " m/s² before, "
               << fit->residual << " m/s² after the fit\n"
               << "|g| error now: " << before << " m/s² raw, " << after
               << " m/s² calibrated; stored and applied\n";
@@ -180,6 +205,10 @@ void register_calibrate_accel(CLI::App& parent, GlobalOptions& g) {
                   "when stdin is not a terminal)");
     cmd->add_option("--pose-seconds", o->pose_seconds, "still time per pose (default 3)")
         ->check(CLI::Range(0.5, 60.0));
+    cmd->add_option("--extra-poses", o->extra_poses,
+                    "still poses in any orientation after the six faces; with 4 or more, "
+                    "cross-axis terms are fitted too when well conditioned (default 0)")
+        ->check(CLI::Range(0, 30));
     cmd->add_option("--timeout", o->timeout, "give up after this many seconds (default 300)")
         ->check(CLI::Range(1.0, 3600.0));
     cmd->callback([&g, o] { run_accel(g, *o); });
