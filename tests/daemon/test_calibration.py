@@ -5,10 +5,13 @@ restart; --reset; refusals (motion, unprivileged peers, bad requests) that leave
 import json
 import math
 import os
+import pty
+import select
+import subprocess
 import time
 import unittest
 
-from imud_harness import Client, DaemonTest, wait_until
+from imud_harness import IMUCTL, Client, DaemonTest, wait_until
 
 G = 9.80665
 # No temperature drift and no bias instability: the sim's gyro bias is exactly `bias=`.
@@ -86,6 +89,38 @@ class AccelCalibration(DaemonTest):
         self.assertNotIn("accel", calibration(d2)["calibration"])
         # Forgotten at once: the raw error comes back (the next samples, not the last one).
         wait_until(lambda: acc_norm_error(d2) > 0.2, timeout=5, what="the raw |g| error")
+
+    def test_a_human_at_a_terminal_is_guided(self):
+        """On a terminal: the face to put up, Enter awaited, a progress bar while it collects."""
+        d = self.daemon(devices=[FACES.replace("face_time=4.5", "face_time=3.5")])
+        master, slave = pty.openpty()
+        p = subprocess.Popen([IMUCTL, "--socket", d.socket, "calibrate", "accel", "--pose-seconds",
+                              "2", "--timeout", "120"], stdin=slave, stdout=slave, stderr=slave)
+        os.close(slave)
+        out, prompts = b"", 0
+        try:
+            while True:
+                ready, _, _ = select.select([master], [], [], 60)
+                self.assertTrue(ready, out.decode(errors="replace"))
+                try:
+                    chunk = os.read(master, 4096)
+                except OSError:  # EIO: imuctl closed the terminal
+                    break
+                if not chunk:
+                    break
+                out += chunk
+                while out.count(b"press Enter") > prompts:
+                    prompts += 1
+                    os.write(master, b"\n")
+        finally:
+            os.close(master)
+            rc = p.wait(timeout=30)
+        text = out.decode(errors="replace")
+        self.assertEqual(rc, 0, text)
+        self.assertEqual(prompts, 6, text)
+        self.assertIn("+Z up", text)
+        self.assertRegex(text, r"\[#{30}\] 100 %")
+        self.assertIn("stored and applied", text)
 
 
 class MagCalibration(DaemonTest):
