@@ -84,6 +84,26 @@ TEST(CalibrationStore, MagParamsFollowTheMountUnlessConfSetsThem) {
     EXPECT_FALSE(conf_sets_mag({&other}));
 }
 
+TEST(CalibrationStore, GyroPriorIsTheBodyFrameBiasAndVariance) {
+    SlotCalibration s;
+    s.stored = sample_calibration();
+    const Mount m = Mount::of(parse_mount("rot-z-90"), std::nullopt);
+    est::Estimator e;
+    apply_gyro_prior(s, m, e);
+    const Vec3d b = rotate(m.imu, {0.01, -0.02, 0.003});
+    for (std::size_t i = 0; i < 3; ++i) EXPECT_NEAR(e.state().hybrid.bias.b[i], b[i], 1e-12);
+    // σ 1e-4 on sensor x and y, 2e-4 on z: the variances swap x and y under a turn about z.
+    EXPECT_NEAR(e.state().hybrid.bias.p[0], 1e-8, 1e-20);
+    EXPECT_NEAR(e.state().hybrid.bias.p[8], 4e-8, 1e-20);
+    // The first estimate reports it.
+    est::Input in;
+    in.dt = 0.01;
+    in.acc = {0, 0, 9.81};
+    const est::Output out = e.update(in);
+    EXPECT_NEAR(out.bias.x(), b[0], 1e-6);
+    EXPECT_LT(out.bias_sigma, 3e-4);
+}
+
 TEST(CalibrationStore, StateFileKeepsItAcrossEstimatorSaves) {
     char tmpl[] = "/tmp/imud-calib-XXXXXX";
     const std::string dir = mkdtemp(tmpl);
