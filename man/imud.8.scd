@@ -338,7 +338,8 @@ imud then does not start. The presets and the frame are in *imud.conf*(5).
 	seed and options give the same samples. Keys (default): *rate* (1000 Hz,
 	1-8000), *seed* (1; the stable id is sim-_seed_), *profile* (*mixed*;
 	*still*, *turns*, *mixed*, *motion*; *faces*: each face up in turn, held
-	*face_time* (5 s); *tumble*: every direction, for calibration tests),
+	*face_time* (5 s); *poses*: the faces, then six cube corners; *tumble*:
+	every direction; the last three for calibration tests),
 	*bias* (0.3,-0.2,0.5 deg/s),
 	*bias_tc* (0.02,-0.015,0.01 deg/s/degC), *bias_instability* (0.003 deg/s),
 	*bias_tau* (100 s), *gyro_noise* (0.01 deg/s/sqrt(Hz)), *accel_noise* (300
@@ -346,7 +347,8 @@ imud then does not start. The presets and the frame are in *imud.conf*(5).
 	*disturbance* (0), *field* (48 uT), *dip* (60 deg), *temp* (25 degC),
 	*temp_rise* (8 degC), *temp_slope* (0.01 degC/s), the true calibration
 	errors *accel_bias* (0.02,-0.03,0.04 m/s2), *accel_scale* (1,1,1),
-	*mag_hard* (0,0,0 uT), *mag_scale* (1,1,1) (docs/devices.md). Controls:
+	*accel_cross* (0,0,0), *mag_hard* (0,0,0 uT), *mag_scale* (1,1,1)
+	(docs/devices.md). Controls:
 	*sampling_frequency*, *profile*, *mag_disturbance*.
 
 *replay:*_file_[*?speed=*_1_|_N_|*max*[*&loop=*_0_|_1_]]

@@ -36,7 +36,7 @@ SimConfig SimConfig::from_uri(const DeviceUri& uri) {
         {"rate",        "seed",        "profile",     "bias",      "bias_tc",   "bias_instability",
          "bias_tau",    "gyro_noise",  "accel_noise", "mag",       "mag_rate",  "mag_noise",
          "disturbance", "field",       "dip",         "temp",      "temp_rise", "temp_slope",
-         "accel_bias",  "accel_scale", "mag_hard",    "mag_scale", "face_time"});
+         "accel_bias",  "accel_scale", "mag_hard",    "mag_scale", "face_time", "accel_cross"});
     if (!uri.path.empty())
         throw uri.error("path '" + uri.path +
                         "': sim takes no path (options go after '?', e.g. sim:?rate=1000)");
@@ -46,12 +46,16 @@ SimConfig SimConfig::from_uri(const DeviceUri& uri) {
         uri.get_int("seed", 1, 0, std::numeric_limits<long long>::max()));
     c.profile = uri.get("profile", c.profile);
     if (c.profile != "still" && c.profile != "turns" && c.profile != "mixed" &&
-        c.profile != "motion" && c.profile != "faces" && c.profile != "tumble")
-        throw uri.error("profile: expected still, turns, mixed, motion, faces or tumble, got '" +
-                        c.profile + "'");
+        c.profile != "motion" && c.profile != "faces" && c.profile != "poses" &&
+        c.profile != "tumble")
+        throw uri.error(
+            "profile: expected still, turns, mixed, motion, faces, poses or tumble, "
+            "got '" +
+            c.profile + "'");
     c.face_time_s = uri.get_double("face_time", c.face_time_s, 0.5, 3600);
     c.accel_bias_m_s2 = get_vec3(uri, "accel_bias", c.accel_bias_m_s2, 1);
     c.accel_scale = get_vec3(uri, "accel_scale", c.accel_scale, 1);
+    c.accel_cross = get_vec3(uri, "accel_cross", c.accel_cross, 1);
     c.mag_hard_iron_ut = get_vec3(uri, "mag_hard", c.mag_hard_iron_ut, 1);
     c.mag_scale = get_vec3(uri, "mag_scale", c.mag_scale, 1);
     c.bias_rad_s = get_vec3(uri, "bias", c.bias_rad_s, kDegToRad);

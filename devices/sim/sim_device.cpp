@@ -12,7 +12,8 @@
 namespace imud {
 namespace {
 
-const std::vector<std::string> kProfiles{"still", "turns", "mixed", "motion", "faces", "tumble"};
+const std::vector<std::string> kProfiles{"still", "turns",  "mixed", "motion",
+                                         "faces", "tumble", "poses"};
 
 }  // namespace
 
@@ -98,7 +99,7 @@ std::vector<ControlInfo> SimDevice::controls() const {
     profile.def = initial_.profile;
     profile.doc =
         "simulated motion: still, turns (slow about the vertical), mixed, motion, faces (six faces "
-        "up in turn), tumble (every direction)";
+        "up in turn), tumble (every direction), poses (the faces, then cube corners)";
     ControlInfo dist;
     dist.name = "mag_disturbance";
     dist.type = ControlInfo::Type::boolean;

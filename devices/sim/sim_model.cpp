@@ -67,8 +67,21 @@ constexpr double kForever = 1e15;      // [s], a rest that never ends ("still")
 constexpr double kFaceTurnTime = 1.5;  // [s], profile faces: from one face to the next
 
 // Profile faces: the sensor axis that points up, in turn.
-constexpr std::array<Vec3d, 6> kFaceUps{
-    {{0, 0, 1}, {0, 0, -1}, {1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}}};
+// Profile poses: the same, then six corners of the cube (55° from the faces, 70° or more
+// from each other), up in turn.
+constexpr double kCorner = 0.5773502691896258;  // 1/√3
+constexpr std::array<Vec3d, 12> kFaceUps{{{0, 0, 1},
+                                          {0, 0, -1},
+                                          {1, 0, 0},
+                                          {-1, 0, 0},
+                                          {0, 1, 0},
+                                          {0, -1, 0},
+                                          {kCorner, kCorner, kCorner},
+                                          {-kCorner, -kCorner, kCorner},
+                                          {kCorner, -kCorner, -kCorner},
+                                          {-kCorner, kCorner, -kCorner},
+                                          {kCorner, -kCorner, kCorner},
+                                          {-kCorner, kCorner, kCorner}}};
 
 Vec3d cross3(const Vec3d& a, const Vec3d& b) {
     return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
@@ -83,9 +96,13 @@ void SimConfig::validate() const {
     };
     need(rate_hz >= 1 && rate_hz <= 8000, "rate_hz must be in [1, 8000]");
     need(profile == "still" || profile == "turns" || profile == "mixed" || profile == "motion" ||
-             profile == "faces" || profile == "tumble",
-         "profile must be still, turns, mixed, motion, faces or tumble, got '" + profile + "'");
+             profile == "faces" || profile == "poses" || profile == "tumble",
+         "profile must be still, turns, mixed, motion, faces, poses or tumble, got '" + profile +
+             "'");
     need(face_time_s >= 0.5, "face_time_s must be >= 0.5");
+    for (int i = 0; i < 3; ++i)
+        need(std::isfinite(accel_cross[i]) && std::fabs(accel_cross[i]) < 0.5,
+             "cross-axis terms must be in (-0.5, 0.5)");
     for (int i = 0; i < 3; ++i)
         need(accel_scale[i] > 0.1 && accel_scale[i] < 10 && mag_scale[i] > 0.1 &&
                  mag_scale[i] < 10 && std::isfinite(mag_hard_iron_ut[i]),
@@ -124,7 +141,7 @@ SimModel::SimModel(const SimConfig& config)
     next_is_rest_ = true;
     start_segment(0);
     if (cfg_.profile != "still" && cfg_.profile != "motion" && cfg_.profile != "faces" &&
-        cfg_.profile != "tumble")
+        cfg_.profile != "poses" && cfg_.profile != "tumble")
         seg_len_s_ = uniform(path_rng_, 10, 30);
     if (cfg_.mag_disturbance) schedule_disturbance(0);
     // The instability part starts in its stationary distribution, like a bias at power-on.
@@ -149,7 +166,7 @@ void SimModel::start_segment(double t_s) {
         acc_sines_ = {};
         return;
     }
-    if (p == "faces") {
+    if (p == "faces" || p == "poses") {
         seg_ = next_is_rest_ ? Segment::rest : Segment::face_turn;
         next_is_rest_ = seg_ != Segment::rest;
         seg_ramp_s_ = 0;
@@ -225,7 +242,7 @@ double SimModel::window(double t_s) const {
 // The next face up: q ⊗ r with r turning the next up axis u onto today's up direction v
 // (both in the sensor frame), at a constant body rate over kFaceTurnTime.
 void SimModel::start_face_turn() {
-    face_ = (face_ + 1) % 6;
+    face_ = (face_ + 1) % (cfg_.profile == "poses" ? 12 : 6);
     const Vec3d u = kFaceUps[static_cast<std::size_t>(face_)];
     const Vec3d v = rotate_inv(q_, Vec3d{0, 0, 1});
     Vec3d axis = cross3(u, v);
@@ -249,6 +266,15 @@ Vec3d SimModel::body_rate(double t_s) const {
         for (const auto& s : rate_sines_[i])
             w[i] += win * s.amp * std::sin(kTwoPi * s.freq_hz * u + s.phase);
     return w;
+}
+
+// The upper-triangular cross-axis sensitivity (xy, xz, yz) applied to the true force `f`;
+// exactly 0 without it, so the default stream stays bit for bit the same.
+double SimModel::cross_axis(int axis, const Vec3d& f) const {
+    const Vec3d& k = cfg_.accel_cross;
+    if (axis == 0) return k[0] * f[1] + k[1] * f[2];
+    if (axis == 1) return k[2] * f[2];
+    return 0;
 }
 
 Vec3d SimModel::world_lin_acc(double t_s) const {
@@ -329,8 +355,8 @@ Sample SimModel::next() {
     for (int i = 0; i < 3; ++i) s.gyr[i] = w[i] + bias[i] + gyr_sd * normal_(noise_rng_);
     const Vec3d f = rotate_inv(q_, Vec3d{lin[0], lin[1], lin[2] + kStandardGravity});
     for (int i = 0; i < 3; ++i)
-        s.acc[i] =
-            cfg_.accel_scale[i] * f[i] + cfg_.accel_bias_m_s2[i] + acc_sd * normal_(noise_rng_);
+        s.acc[i] = cfg_.accel_scale[i] * f[i] + cross_axis(i, f) + cfg_.accel_bias_m_s2[i] +
+                   acc_sd * normal_(noise_rng_);
     s.valid = kHasGyr | kHasAcc | kHasTemp;
 
     const Vec3d dist = disturbance(t);

@@ -26,7 +26,8 @@ struct SimConfig {
     /// Gyroscope bias at temp_start_c [rad/s] (0.3, -0.2, 0.5) deg/s.
     Vec3d bias_rad_s{0.3 * kDegToRad, -0.2 * kDegToRad, 0.5 * kDegToRad};
     /// still | turns | mixed | motion | faces (each of six faces up in turn, held still
-    /// face_time_s) | tumble (turning through every direction, for the magnetometer)
+    /// face_time_s) | poses (the six faces, then six cube corners up) | tumble (turning
+    /// through every direction, for the magnetometer)
     std::string profile = "mixed";
     double face_time_s = 5;  ///< profile faces: how long each face stays up [s]
 
@@ -58,6 +59,9 @@ struct SimConfig {
     Vec3d accel_bias_m_s2{0.02, -0.03, 0.04};
     /// Accelerometer scale factor per axis: raw = scale·true + bias [1].
     Vec3d accel_scale{1, 1, 1};
+    /// Cross-axis sensitivity, upper triangle (xy, xz, yz): raw_x += xy·true_y + xz·true_z,
+    /// raw_y += yz·true_z [1].
+    Vec3d accel_cross{0, 0, 0};
     /// Magnetometer hard iron [µT] and a diagonal soft iron: raw = scale·true + hard.
     Vec3d mag_hard_iron_ut{0, 0, 0};
     Vec3d mag_scale{1, 1, 1};
@@ -115,7 +119,8 @@ private:
     void schedule_disturbance(double t_s);
     Vec3d body_rate(double t_s) const;      // sensor frame, before conversion of turns
     Vec3d world_lin_acc(double t_s) const;  // ENU
-    double window(double t_s) const;        // 0 → 1 → 0 over the segment, smooth ends
+    double cross_axis(int axis, const Vec3d& f) const;
+    double window(double t_s) const;  // 0 → 1 → 0 over the segment, smooth ends
     double temperature(double t_s) const;
     Vec3d disturbance(double t_s) const;  // ENU [µT]
 

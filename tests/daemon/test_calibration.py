@@ -90,6 +90,26 @@ class AccelCalibration(DaemonTest):
         # Forgotten at once: the raw error comes back (the next samples, not the last one).
         wait_until(lambda: acc_norm_error(d2) > 0.2, timeout=5, what="the raw |g| error")
 
+    def test_extra_poses_recover_cross_axis_terms(self):
+        # The six faces, then six cube corners: twelve poses, more than the nine unknowns of
+        # the cross-axis model (an upper-triangular sensitivity, as the sim's).
+        cross = (0.01, -0.015, 0.02)
+        d = self.daemon(devices=["sim:?profile=poses&face_time=3&rate=200&temp_rise=0&%s&"
+                                 "accel_cross=%g,%g,%g" % ((ACC_TRUTH,) + cross)])
+        r = d.imuctl("--json", "calibrate", "accel", "--yes", "--pose-seconds", "2",
+                     "--extra-poses", "6", timeout=300)
+        a = json.loads(r.stdout)["calibration"]["accel"]
+        self.assertIn("cross", a, a)
+        k = a["cross"]
+        # 2 s pose means at 200 Hz: 0.002 m/s² of noise, 2e-4 of g; 0.003 is over 10 σ.
+        for got, want in zip((k[0][1], k[0][2], k[1][2]), cross):
+            self.assertLess(abs(got - want), 0.003, a)
+        self.assertEqual((k[1][0], k[2][0], k[2][1]), (0, 0, 0))
+        for meas, truth in zip(a["scale"], ACC_SCALE):
+            self.assertLess(abs(meas - truth), 0.002, a)
+        for meas, truth in zip(a["offset"], ACC_BIAS):
+            self.assertLess(abs(meas - truth), 0.01, a)
+
     def test_a_human_at_a_terminal_is_guided(self):
         """On a terminal: the face to put up, Enter awaited, a progress bar while it collects."""
         d = self.daemon(devices=[FACES.replace("face_time=4.5", "face_time=3.5")])

@@ -350,7 +350,7 @@ TEST(SimConfig, FromUriConvertsDegreesAndChecksKeys) {
     EXPECT_NE(err("sim:?rate=0").find("rate: 0 is out of range [1, 8000]"), std::string::npos);
     EXPECT_NE(err("sim:?bias=1,2").find("bias: expected three numbers"), std::string::npos);
     EXPECT_NE(err("sim:?profile=dance")
-                  .find("profile: expected still, turns, mixed, motion, faces or tumble"),
+                  .find("profile: expected still, turns, mixed, motion, faces, poses or tumble"),
               std::string::npos);
     EXPECT_NE(err("sim:?rat=5").find("unknown key 'rat'"), std::string::npos);
     EXPECT_NE(err("sim:/dev/x").find("sim takes no path"), std::string::npos);
