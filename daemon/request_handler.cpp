@@ -180,6 +180,7 @@ std::vector<std::string> RequestHandler::reset(const ipc::Request& r) {
 }
 
 bool RequestHandler::handle_later(const ipc::Request& r, const ipc::Peer&, ipc::Reply reply) {
+    if (calibration_.handle_later(r, reply)) return true;
     if (r.name == "SELFTEST") return handle_self_test(devices_, r, reply);
     if (r.name != "ADD") return false;
     DeviceConfig cfg;

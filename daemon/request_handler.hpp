@@ -1,12 +1,13 @@
 // Answers the requests the ipc server hands to the daemon: DEVICES, POLL, BIAS, GET, SET,
-// RESET, ADD, REMOVE. Runs on the server thread (ADD's open on the DeviceOpener's); argument
-// errors become ERROR replies.
+// RESET, ADD, REMOVE (CALIBRATE and CALIBRATION: daemon/calibration_requests). Runs on the server
+// thread (ADD's open on the DeviceOpener's); argument errors become ERROR replies.
 #pragma once
 
 #include <functional>
 #include <map>
 #include <string>
 
+#include "daemon/calibration_requests.hpp"
 #include "daemon/device_manager.hpp"
 #include "daemon/device_opener.hpp"
 #include "daemon/outputs.hpp"
@@ -28,6 +29,9 @@ public:
     bool handle_later(const ipc::Request& r, const ipc::Peer& p, ipc::Reply reply) override;
     std::optional<double> device_rate(const std::string& device) override;
     std::string devices_line() override;
+    /// Ends ?CALIBRATE collections in progress and the calibration worker (at shutdown,
+    /// while the server still delivers their replies).
+    void stop_calibration() { calibration_.stop(); }
 
 private:
     std::vector<std::string> poll(const ipc::Request& r);
@@ -44,6 +48,7 @@ private:
     DeviceOpener& opener_;
     std::function<std::map<std::string, std::string>()> estimator_defaults_;
     const Outputs* outputs_;
+    CalibrationRequests calibration_{devices_};  // ?CALIBRATE, ?CALIBRATION
 };
 
 }  // namespace imud

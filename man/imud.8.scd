@@ -206,7 +206,9 @@ _/var/lib/imud/<id>.json_
 	("imud-estimator-state"), *version* (1), *stable_id*, *method* and
 	*estimator*, and *device* where the device has a state of its own (the
 	BNO055's calibration profile, "bno055-calib:" and 44 hex digits), given
-	back to the device before it opens. Written every *save_interval_s* seconds, when a device is
+	back to the device before it opens, and *calibration* where one was
+	stored by *imuctl calibrate* (a versioned object, *imud-protocol*(7),
+	?CALIBRATION; written at once, with the same atomic write). Written every *save_interval_s* seconds, when a device is
 	removed and at stop, atomically (temporary file, fsync, rename), so a
 	crash leaves the old or the new file. A corrupt or foreign file, one that
 	cannot be read (permissions), a directory, FIFO or device node in its
@@ -335,12 +337,18 @@ imud then does not start. The presets and the frame are in *imud.conf*(5).
 	A deterministic simulated 9-axis MEMS IMU with ground truth: the same
 	seed and options give the same samples. Keys (default): *rate* (1000 Hz,
 	1-8000), *seed* (1; the stable id is sim-_seed_), *profile* (*mixed*;
-	*still*, *turns*, *mixed*, *motion*), *bias* (0.3,-0.2,0.5 deg/s),
+	*still*, *turns*, *mixed*, *motion*; *faces*: each face up in turn, held
+	*face_time* (5 s); *poses*: the faces, then six cube corners; *tumble*:
+	every direction; the last three for calibration tests),
+	*bias* (0.3,-0.2,0.5 deg/s),
 	*bias_tc* (0.02,-0.015,0.01 deg/s/degC), *bias_instability* (0.003 deg/s),
 	*bias_tau* (100 s), *gyro_noise* (0.01 deg/s/sqrt(Hz)), *accel_noise* (300
 	ug/sqrt(Hz)), *mag* (1), *mag_rate* (100 Hz), *mag_noise* (0.3 uT),
 	*disturbance* (0), *field* (48 uT), *dip* (60 deg), *temp* (25 degC),
-	*temp_rise* (8 degC), *temp_slope* (0.01 degC/s). Controls:
+	*temp_rise* (8 degC), *temp_slope* (0.01 degC/s), the true calibration
+	errors *accel_bias* (0.02,-0.03,0.04 m/s2), *accel_scale* (1,1,1),
+	*accel_cross* (0,0,0), *mag_hard* (0,0,0 uT), *mag_scale* (1,1,1)
+	(docs/devices.md). Controls:
 	*sampling_frequency*, *profile*, *mag_disturbance*.
 
 *replay:*_file_[*?speed=*_1_|_N_|*max*[*&loop=*_0_|_1_]]
