@@ -4,7 +4,8 @@ add_library(imud_daemon STATIC
   device_manager.cpp device_opener.cpp request_handler.cpp usb_autoadd.cpp daemon.cpp
   outputs.cpp configured_outputs.cpp config_values.cpp nmea_config.cpp mqtt_config.cpp
   gpsd_config.cpp gpsd_output.cpp wall_clock.cpp position_config.cpp declination.cpp
-  gpsd_position.cpp heading_reference.cpp mount_config.cpp)
+  gpsd_position.cpp heading_reference.cpp mount_config.cpp
+  capture.cpp capture_config.cpp capture_files.cpp capture_request.cpp)
 target_include_directories(imud_daemon PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(imud_daemon PUBLIC imud_estimator imud_devices imud_ipc
                       PkgConfig::TOMLPP PkgConfig::SYSTEMD nlohmann_json::nlohmann_json Threads::Threads)

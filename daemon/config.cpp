@@ -99,7 +99,7 @@ Config parse_config(const std::string& text, const std::string& source) {
         source, root, "",
         {"socket", "state_dir", "group", "user", "save_interval_s", "queue_capacity",
          "client_buffer_kib", "max_clients", "max_clients_per_uid", "first_request_timeout_s",
-         "estimator", "device", "usb", "nmea", "mqtt", "gpsd", "position"});
+         "estimator", "device", "usb", "nmea", "mqtt", "gpsd", "position", "capture"});
     Config c;
     if (auto* n = root.get("socket")) c.socket_path = get_string(source, *n, "socket");
     if (auto* n = root.get("state_dir")) c.state_dir = get_string(source, *n, "state_dir");
@@ -129,6 +129,7 @@ Config parse_config(const std::string& text, const std::string& source) {
     if (auto* n = root.get("mqtt")) c.mqtt = parse_mqtt_config(source, *n);
     if (auto* n = root.get("gpsd")) c.gpsd = parse_gpsd_config(source, *n);
     if (auto* n = root.get("position")) c.position = parse_position_config(source, *n);
+    if (auto* n = root.get("capture")) c.capture = parse_capture_config(source, *n);
     if (auto* n = root.get("device")) {
         const toml::array* arr = n->as_array();
         if (!arr) fail(source, *n, "device", "expected an array of tables: [[device]]");

@@ -10,6 +10,7 @@
 #include <utility>
 #include <vector>
 
+#include "daemon/capture_config.hpp"
 #include "daemon/gpsd_config.hpp"
 #include "daemon/mqtt_config.hpp"
 #include "daemon/nmea_config.hpp"
@@ -70,6 +71,7 @@ struct Config {
     MqttConfig mqtt;          ///< [mqtt]: publishing to a broker
     GpsdConfig gpsd;          ///< [gpsd]: the gpsd-compatible listener
     PositionConfig position;  ///< [position]: for the declination (true headings)
+    CaptureConfig capture;    ///< [capture]: the flight recorder (--capture DIR)
 };
 
 /// Parses TOML text; `source` names the file in errors. Unknown keys are errors (typos).

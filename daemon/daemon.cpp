@@ -13,6 +13,7 @@
 #include <set>
 #include <thread>
 
+#include "daemon/capture_request.hpp"
 #include "daemon/configured_outputs.hpp"
 #include "daemon/device_json.hpp"
 #include "daemon/device_manager.hpp"
@@ -145,6 +146,7 @@ Config effective_config(const CommandLine& cl) {
     }
     c.nmea.udp.insert(c.nmea.udp.end(), cl.nmea_udp.begin(), cl.nmea_udp.end());
     if (!cl.mqtt_url.empty()) c.mqtt.url = cl.mqtt_url;
+    if (!cl.capture_dir.empty()) c.capture.dir = capture_dir_argument(cl.capture_dir);
     if (c.socket_path.empty()) c.socket_path = ipc::default_socket_path();
     if (c.state_dir.empty()) c.state_dir = default_state_dir();
     return c;
@@ -251,6 +253,8 @@ void reload(const CommandLine& cl, Running& run, DeviceManager& devices) {
             log::warn("[gpsd] changes need a restart; keeping the running gpsd listener");
         if (!(fresh.position == run.cfg.position))
             log::warn("[position] changes need a restart; keeping the running position");
+        if (!(fresh.capture == run.cfg.capture))
+            log::warn("[capture] changes need a restart (or imuctl capture start)");
         Config before = run.cfg;
         {
             std::lock_guard lock(run.mu);
@@ -318,12 +322,15 @@ int run_daemon(const CommandLine& cl) {
     SampleQueue queue(cfg.queue_capacity);
     ipc::Server* srv_ptr = nullptr;
     Outputs outputs;
+    Capture capture;  // before the devices: they record into it until they are gone
     DeviceManager devices(queue, store.get(), [&srv_ptr, &outputs](const std::string& line) {
         if (srv_ptr) srv_ptr->broadcast(line);
         outputs.device_event(line);
     });
     DeviceOpener opener;  // ?ADD opens here, off the server thread and the table lock
     RequestHandler handler(devices, opener, estimator_defaults, &outputs);
+    devices.set_capture(&capture);
+    handler.set_capture(&capture);
     try {
         if (!cfg.group.empty()) so.group = so.privileged_group = group_id(cfg.group);
         if (auto fd = systemd::activated_socket()) so.listen_fd = *fd;
@@ -341,7 +348,9 @@ int run_daemon(const CommandLine& cl) {
     apply_devices(devices, Config{}, cfg);
     try {
         if (store) give_directory_to(cfg.user, store->dir());
+        prepare_capture(capture, cfg.capture, cfg.user);
         drop_privileges(cfg.user);
+        start_configured_capture(capture, cfg.capture);
         outputs.start_all();  // unprivileged: none needs root (ports above 1023)
         // The devices opened above were announced before the outputs ran.
         for (const auto& v : devices.list()) outputs.device_event(device_event_line(v, "add"));
@@ -370,6 +379,7 @@ int run_daemon(const CommandLine& cl) {
     running = false;
     queue.close();
     estimator.join();
+    capture.stop();      // writes what the last batches queued
     outputs.stop_all();  // after the last publish
     server->stop();
     return 0;

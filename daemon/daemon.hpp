@@ -25,6 +25,7 @@ struct CommandLine {
     std::vector<std::string> nmea_udp;     ///< --nmea-udp HOST:PORT, added to [nmea] udp
     /// --mqtt URL, replaces [mqtt] url
     std::string mqtt_url;
+    std::string capture_dir;  ///< --capture DIR: [capture] on (defaults), dir replaced
 };
 
 /// Merges config and command line into the effective configuration. Throws ConfigError.

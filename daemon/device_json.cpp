@@ -22,6 +22,8 @@ nlohmann::json device_json(const DeviceView& v, const char* event) {
     if (!v.stats.empty()) j["stats"] = v.stats;
     if (!is_identity(v.mount.imu)) j["mount"] = v.mount.imu;
     if (v.mount.mag != v.mount.imu) j["mag_mount"] = v.mount.mag;
+    if (!v.capture.empty())
+        j.update({{"capture", v.capture}, {"capture_dropped", v.capture_dropped}});
     if (event) j["event"] = event;
     return j;
 }

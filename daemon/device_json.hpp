@@ -29,6 +29,8 @@ struct DeviceView {
     bool restored = false;  ///< estimator state came from the state directory
     std::string warning;    ///< a lasting problem (a bad state file), "" when none
     Mount mount;            ///< sensor → body; shown as "mount"/"mag_mount" unless identity
+    std::string capture;    ///< capture state (daemon/capture.hpp), "" = not captured
+    std::uint64_t capture_dropped = 0;  ///< capture records lost (storage stalled or failing)
 };
 
 /// One DEVICE object; `event` is "add", "remove", "state" or nullptr (inside DEVICES).

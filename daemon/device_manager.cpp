@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "daemon/capture.hpp"
 #include "daemon/heading_reference.hpp"
 #include "daemon/mount_config.hpp"
 #include "devices/registry.hpp"
@@ -258,6 +259,7 @@ DeviceView DeviceManager::view_locked(const Slot& s) const {
     v.restored = s.restored;
     v.warning = s.warning;
     v.mount = s.mount;
+    if (capture_) capture_->describe(v);
     return v;
 }
 
@@ -355,6 +357,7 @@ void DeviceManager::park_locked(Slot& s, const Sample& smp) {
 void DeviceManager::process_locked(
     Slot& s, const Sample& sensor,
     const std::function<void(const ipc::SampleReport&, double)>& publish) {
+    if (capture_) capture_->record(s.name, sensor, wall_clock_.realtime_ns(sensor.t_ns));
     const Sample smp = s.mount.apply(sensor);  // everything from here on is in the body frame
     est::Input in;
     in.dt = s.have_last ? static_cast<double>(smp.t_ns - s.last_t_ns) * 1e-9 : 0.0;

@@ -24,6 +24,8 @@
 
 namespace imud {
 
+class Capture;
+
 class DeviceManager {
 public:
     /// `events` receives DEVICE lines (add, remove, state changes) for broadcasting; `clock`
@@ -61,6 +63,8 @@ public:
     /// Where devices without their own `declination` get one (true headings); set before the
     /// first add. Null: none (magnetic headings).
     void set_declination(const Declination* d) { declination_ = d; }
+    /// Where every raw sample is also recorded (daemon/capture.hpp); set before the first add.
+    void set_capture(Capture* c) { capture_ = c; }
 
     /// Controls: the device's own plus the estimator's parameters.
     std::vector<std::pair<ControlInfo, ControlValue>> controls(const std::string& name) const;
@@ -93,6 +97,7 @@ private:
     std::function<void(const std::string&)> events_;
     mutable std::mutex mu_;
     const Declination* declination_ = nullptr;
+    Capture* capture_ = nullptr;
     std::vector<std::unique_ptr<Slot>> slots_;  // index = slot id; removed slots stay null
     WallClock wall_clock_;  // the reports' "time": refreshed and read under mu_ (run_batch)
 

@@ -46,6 +46,9 @@ int parse_and_run(int argc, char** argv) {
     app.add_option(
         "--mqtt", cl.mqtt_url,
         "publish to an MQTT broker, mqtt://HOST[:PORT] or mqtts://..; replaces [mqtt] url");
+    app.add_option("--capture", cl.capture_dir,
+                   "record every raw sample to rotating CSV files in DIR (one folder per device; "
+                   "[capture] in imud.conf for the limits)");
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {

@@ -4,6 +4,7 @@
 
 #include <stdexcept>
 
+#include "daemon/capture_request.hpp"
 #include "daemon/log.hpp"
 #include "devices/uri.hpp"
 #include "ipc/messages.hpp"
@@ -76,6 +77,7 @@ std::vector<std::string> RequestHandler::handle(const ipc::Request& r, const ipc
         if (r.name == "SET") return set(r);
         if (r.name == "RESET") return reset(r);
         if (r.name == "REMOVE") return remove(r);
+        if (r.name == "CAPTURE") return {capture_request(capture_, r.args)};
         return {ipc::encode_error("?" + r.name + " is not handled by this daemon")};
     } catch (const std::exception& e) {
         return {ipc::encode_error(e.what())};

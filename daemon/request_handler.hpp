@@ -7,6 +7,7 @@
 #include <map>
 #include <string>
 
+#include "daemon/capture.hpp"
 #include "daemon/device_manager.hpp"
 #include "daemon/device_opener.hpp"
 #include "daemon/outputs.hpp"
@@ -28,6 +29,8 @@ public:
     bool handle_later(const ipc::Request& r, const ipc::Peer& p, ipc::Reply reply) override;
     std::optional<double> device_rate(const std::string& device) override;
     std::string devices_line() override;
+    /// ?CAPTURE's recorder (daemon/capture_request.hpp); without one ?CAPTURE is refused.
+    void set_capture(Capture* c) { capture_ = c; }
 
 private:
     std::vector<std::string> poll(const ipc::Request& r);
@@ -44,6 +47,7 @@ private:
     DeviceOpener& opener_;
     std::function<std::map<std::string, std::string>()> estimator_defaults_;
     const Outputs* outputs_;
+    Capture* capture_ = nullptr;
 };
 
 }  // namespace imud

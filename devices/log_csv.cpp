@@ -159,6 +159,7 @@ void CsvReader::skip_rest_of_line() {
 
 bool CsvReader::read_line(std::string_view& out) {
     std::size_t scanned = begin_;  // no '\n' before this index
+    unterminated_ = false;
     while (true) {
         // (memchr must not see the null data() of a still empty buffer)
         const void* nl =
@@ -181,6 +182,7 @@ bool CsvReader::read_line(std::string_view& out) {
             if (begin_ == end_) return false;
             out = std::string_view(buf_.data() + begin_, end_ - begin_);  // last line, no '\n'
             begin_ = end_;
+            unterminated_ = true;
             break;
         }
         scanned -= kept;  // fill() moved the unread bytes to the front
@@ -200,7 +202,22 @@ bool CsvReader::next(std::vector<double>& row) {
         if (!read_line(text)) return false;
     } while (text.empty() || ((text[0] == ' ' || text[0] == '\t') && trim_blanks(text).empty()));
     // (blank lines, often a trailing one, carry no row)
+    if (!unterminated_) {
+        parse_row(text, row);
+        return true;
+    }
+    // The last line without its newline: complete if it parses, else torn by a crash (the
+    // rest of the file is still good, so it ends here instead of failing).
+    try {
+        parse_row(text, row);
+    } catch (const LogError& e) {
+        torn_ = e.what();
+        return false;
+    }
+    return true;
+}
 
+void CsvReader::parse_row(std::string_view text, std::vector<double>& row) {
     const std::size_t n = columns_.size();
     row.resize(n);
     const char* const base = text.data();
@@ -242,7 +259,6 @@ bool CsvReader::next(std::vector<double>& row) {
         }
         p = comma + 1;
     }
-    return true;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -392,11 +408,12 @@ bool ImuLogReader::read_row(Sample& s) {
 // ---------------------------------------------------------------------------------------------
 // ImuLogWriter
 
-ImuLogWriter::ImuLogWriter(std::ostream& out, bool with_temp, bool with_time)
-    : out_(out), with_temp_(with_temp), with_time_(with_time) {
+ImuLogWriter::ImuLogWriter(std::ostream& out, bool with_temp, bool with_time, bool with_seq)
+    : out_(out), with_temp_(with_temp), with_time_(with_time), with_seq_(with_seq) {
     out_ << "t_s,gyr_x_rad_s,gyr_y_rad_s,gyr_z_rad_s,acc_x_m_s2,acc_y_m_s2,acc_z_m_s2,"
             "mag_x_uT,mag_y_uT,mag_z_uT"
-         << (with_temp_ ? ",temp_c" : "") << (with_time_ ? ",time\n" : "\n");
+         << (with_temp_ ? ",temp_c" : "") << (with_seq_ ? ",seq" : "")
+         << (with_time_ ? ",time\n" : "\n");
 }
 
 namespace {
@@ -434,6 +451,10 @@ void ImuLogWriter::write(const Sample& s, std::string_view time) {
     for (double v : s.acc) number(v, s.has(kHasAcc));
     for (double v : s.mag) number(v, s.has(kHasMag));
     if (with_temp_) number(s.temp_c, s.has(kHasTemp));
+    if (with_seq_) {
+        *p++ = ',';
+        p = std::to_chars(p, end, s.seq).ptr;
+    }
     if (with_time_) {
         *p++ = ',';
         if (is_iso_time_text(time)) p = std::copy(time.begin(), time.end(), p);

@@ -60,7 +60,13 @@ public:
     /// Builds "source:line:col: what" for errors found by users of this reader.
     LogError error(std::size_t col, const std::string& what) const;
 
+    /// A torn last line: the file's final line had no newline and did not parse (a writer cut
+    /// off by a crash or power loss). next() then ended the file instead of throwing; this is
+    /// the error it would have thrown ("" when the file ended cleanly).
+    const std::string& torn_last_line() const { return torn_; }
+
 private:
+    void parse_row(std::string_view text, std::vector<double>& row);
     void skip_rest_of_line();
     bool read_line(std::string_view& out);  // false at EOF
     bool fill();                            // more bytes into buf_; false at EOF
@@ -73,7 +79,9 @@ private:
     std::vector<char> buf_;
     std::size_t begin_ = 0, end_ = 0;  // unread bytes are buf_[begin_, end_)
     bool eof_ = false;
+    bool unterminated_ = false;  // the line read last ended at EOF without '\n'
     std::size_t line_no_ = 0;
+    std::string torn_;
 };
 
 /// The IMU log format: columns t_s, gyr_{x,y,z}_rad_s, acc_{x,y,z}_m_s2, mag_{x,y,z}_uT
@@ -100,6 +108,8 @@ public:
     bool has_temp_column() const { return has_temp_; }
     /// Builds "source:line:col: what" at the current line (col 1).
     LogError error(const std::string& what) const { return csv_.error(1, what); }
+    /// The skipped torn last line's error, "" when none (CsvReader::torn_last_line).
+    const std::string& torn_last_line() const { return csv_.torn_last_line(); }
 
 private:
     bool read_row(Sample& s);
@@ -121,22 +131,24 @@ private:
     double last_t_ = 0;
 };
 
-/// Writes the imud IMU format: header t_s,gyr_x_rad_s,...,mag_z_uT[,temp_c][,time], then one
-/// row per sample. t_s is written exactly from t_ns (9 decimals); values as shortest round-trip
-/// numbers; a group without its valid bit is written as 'nan'. `time` is the sample's
-/// wall-clock time as text (the protocol's ISO 8601 "time", e.g. 2026-12-21T17:10:03.123456Z),
-/// empty when unknown; ImuLogReader ignores it like any other extra column.
+/// Writes the imud IMU format: header t_s,gyr_x_rad_s,...,mag_z_uT[,temp_c][,seq][,time], then
+/// one row per sample (`seq`: the sample's own sequence number, for gaps; readers ignore it). t_s
+/// is written exactly from t_ns (9 decimals); values as shortest round-trip numbers; a group
+/// without its valid bit is written as 'nan'. `time` is the sample's wall-clock time as text (the
+/// protocol's ISO 8601 "time", e.g. 2026-12-21T17:10:03.123456Z), empty when unknown; ImuLogReader
+/// ignores it like any other extra column.
 class ImuLogWriter {
 public:
     /// Writes the header immediately (an empty recording is still a valid file).
-    explicit ImuLogWriter(std::ostream& out, bool with_temp = true, bool with_time = false);
+    explicit ImuLogWriter(std::ostream& out, bool with_temp = true, bool with_time = false,
+                          bool with_seq = false);
     /// `time` goes to the time column (when there is one); text that is not an ISO 8601 time
     /// (any character but digits and "-:.TZ") is left out: the field stays one CSV field.
     void write(const Sample& s, std::string_view time = {});
 
 private:
     std::ostream& out_;
-    bool with_temp_, with_time_;
+    bool with_temp_, with_time_, with_seq_;
 };
 
 }  // namespace imud

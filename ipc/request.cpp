@@ -34,13 +34,15 @@ const char* json_type_name(const nlohmann::json& j) { return j.type_name(); }
 }  // namespace
 
 const std::vector<std::string_view>& request_names() {
-    static const std::vector<std::string_view> names{
-        "VERSION", "DEVICES", "WATCH", "POLL", "BIAS", "GET", "SET", "RESET", "ADD", "REMOVE"};
+    static const std::vector<std::string_view> names{"VERSION", "DEVICES", "WATCH",  "POLL",
+                                                     "BIAS",    "GET",     "SET",    "RESET",
+                                                     "ADD",     "REMOVE",  "CAPTURE"};
     return names;
 }
 
 bool is_privileged_request(std::string_view name) {
-    return name == "SET" || name == "RESET" || name == "ADD" || name == "REMOVE";
+    return name == "SET" || name == "RESET" || name == "ADD" || name == "REMOVE" ||
+           name == "CAPTURE";
 }
 
 std::variant<Request, std::string> parse_request(std::string_view line, std::size_t max_bytes) {

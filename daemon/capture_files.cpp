@@ -1,0 +1,188 @@
+#include "daemon/capture_files.hpp"
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <ctime>
+#include <filesystem>
+#include <system_error>
+#include <vector>
+
+#include "devices/log_csv.hpp"
+#include "ipc/iso_time.hpp"
+
+namespace imud {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+[[noreturn]] void throw_errno(int err, const std::string& what) {
+    throw std::system_error(err, std::generic_category(), what);
+}
+
+// "NAME-YYYYmmddTHHMMSS-NNNN.csv" → NNNN, or -1 for any other name.
+long long capture_counter_of(const std::string& file, const std::string& stem) {
+    const std::string prefix = stem + "-";
+    if (file.size() < prefix.size() + 21 || file.compare(0, prefix.size(), prefix) != 0 ||
+        file[prefix.size() + 15] != '-' || !file.ends_with(".csv"))
+        return -1;
+    const std::string rest = file.substr(prefix.size() + 16, file.size() - prefix.size() - 20);
+    if (rest.empty() || rest.find_first_not_of("0123456789") != std::string::npos) return -1;
+    return std::stoll(rest.substr(0, 15));
+}
+
+}  // namespace
+
+std::string CaptureFiles::safe_name(const std::string& device) {
+    std::string out = device.empty() ? "device" : device;
+    for (char& c : out) {
+        const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') ||
+                        (c >= '0' && c <= '9') || c == '.' || c == '_' || c == '-';
+        if (!ok) c = '_';
+    }
+    if (out == "." || out == "..") out = "_";
+    return out;
+}
+
+CaptureFiles::CaptureFiles(std::string dir, const std::string& device, std::uint64_t max_bytes,
+                           std::size_t max_files)
+    : stem_(safe_name(device)), max_bytes_(max_bytes), max_files_(max_files) {
+    folder_ = (fs::path(std::move(dir)) / stem_).string();
+    writer_ = std::make_unique<ImuLogWriter>(row_, true, true, true);
+    header_ = row_.str();
+    row_.str("");
+}
+
+CaptureFiles::~CaptureFiles() { close(); }
+
+void CaptureFiles::close() {
+    if (fd_ < 0) return;
+    ::fsync(fd_);  // a closed file is complete on the disk
+    ::close(fd_);
+    fd_ = -1;
+    dirty_ = false;
+}
+
+std::string CaptureFiles::next_path() {
+    if (!counter_known_) {  // go on after the files already there (a restart)
+        std::error_code ec;
+        for (const auto& e : fs::directory_iterator(folder_, ec)) {
+            const long long n = capture_counter_of(e.path().filename().string(), stem_);
+            if (n >= 0)
+                counter_ = std::max<std::uint64_t>(counter_, static_cast<std::uint64_t>(n) + 1);
+        }
+        counter_known_ = true;
+    }
+    const std::time_t now = std::time(nullptr);
+    std::tm tm{};
+    ::gmtime_r(&now, &tm);
+    char stamp[32];
+    std::strftime(stamp, sizeof stamp, "%Y%m%dT%H%M%S", &tm);
+    char number[24];
+    std::snprintf(number, sizeof number, "%04llu", static_cast<unsigned long long>(counter_++));
+    return folder_ + "/" + stem_ + "-" + stamp + "-" + number + ".csv";
+}
+
+void CaptureFiles::open_next() {
+    std::error_code ec;
+    fs::create_directories(folder_, ec);
+    if (ec) throw_errno(ec.value(), "cannot create " + folder_);
+    // O_EXCL: never append to (or block on) whatever sits at the name; take the next one.
+    std::string path;
+    int fd = -1;
+    for (int attempt = 0; attempt < 16 && fd < 0; ++attempt) {
+        path = next_path();
+        fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC | O_NOFOLLOW, 0644);
+        if (fd < 0 && errno != EEXIST) throw_errno(errno, "cannot create " + path);
+    }
+    if (fd < 0) throw_errno(EEXIST, "cannot create " + path);
+    fd_ = fd;
+    path_ = path;
+    bytes_ = 0;
+    try {
+        write_all(header_);
+    } catch (...) {
+        ::close(fd_);
+        fd_ = -1;
+        ::unlink(path.c_str());  // an empty file would only be noise
+        throw;
+    }
+    ++opened_;
+    remove_oldest();
+}
+
+void CaptureFiles::remove_oldest() {
+    if (max_files_ == 0) return;
+    std::vector<std::string> names;
+    std::error_code ec;
+    for (const auto& e : fs::directory_iterator(folder_, ec))
+        if (capture_counter_of(e.path().filename().string(), stem_) >= 0)
+            names.push_back(e.path().string());
+    std::sort(names.begin(), names.end());  // the names sort in time order
+    for (std::size_t i = 0; i + max_files_ < names.size(); ++i)
+        if (names[i] != path_) fs::remove(names[i], ec);
+}
+
+void CaptureFiles::write_all(const std::string& text) {
+    std::size_t done = 0;
+    while (done < text.size()) {
+        const ssize_t n = ::write(fd_, text.data() + done, text.size() - done);
+        if (n > 0) {
+            done += static_cast<std::size_t>(n);
+            continue;
+        }
+        if (n < 0 && errno == EINTR) continue;
+        const int err = n < 0 ? errno : ENOSPC;
+        // Leave only whole lines behind: cut off what this call wrote of the text.
+        if (done > 0 && ::ftruncate(fd_, static_cast<off_t>(bytes_)) == 0)
+            ::lseek(fd_, static_cast<off_t>(bytes_), SEEK_SET);
+        throw_errno(err, "cannot write " + path_);
+    }
+    bytes_ += text.size();
+    dirty_ = true;
+}
+
+std::size_t CaptureFiles::write(std::span<const CaptureRecord> records, std::string& error) {
+    std::size_t done = 0;
+    try {
+        while (done < records.size()) {
+            if (fd_ < 0) open_next();
+            // Rows up to the size limit (at least one per file), then one write(2).
+            batch_.clear();
+            std::size_t n = 0;
+            while (done + n < records.size()) {
+                const CaptureRecord& r = records[done + n];
+                time_.clear();
+                if (r.realtime_ns != 0) ipc::append_iso8601(time_, r.realtime_ns, 6, true);
+                row_.str("");
+                writer_->write(r.sample, time_);
+                const std::string row = row_.str();
+                const bool first = bytes_ == header_.size() && batch_.empty();
+                if (!first && bytes_ + batch_.size() + row.size() > max_bytes_) break;
+                batch_ += row;
+                ++n;
+            }
+            if (!batch_.empty()) write_all(batch_);
+            done += n;
+            records_ += n;
+            if (done < records.size()) close();  // full: the next row opens a new file
+        }
+    } catch (const std::exception& e) {
+        error = e.what();
+        close();
+    }
+    return done;
+}
+
+void CaptureFiles::sync(std::int64_t now_ns, std::int64_t every_ns) {
+    if (fd_ < 0 || !dirty_ || now_ns - last_sync_ns_ < every_ns) return;
+    ::fdatasync(fd_);
+    dirty_ = false;
+    last_sync_ns_ = now_ns;
+}
+
+}  // namespace imud
