@@ -10,7 +10,7 @@ root=$(cd "$(dirname "$0")/.." && pwd)
 export IMUD_DATA_DIR=${IMUD_DATA_DIR:-$(cd "$root/.." && pwd)/shared/data}
 jobs=$(nproc)
 # The tests that run several threads of the daemon at once (ThreadSanitizer's part).
-tsan_tests='^(Server[A-Za-z]*|DirectAndQueued/ServerWriteMode|ClientTest|PrivilegeTest|SampleQueue|SimDevice|Replay|DeviceManager|UsbAutoAdd)[.]|^daemon_(protocol|lifecycle|imuctl|hotplug|hostile|gpsd|nmea|mqtt|time|mount|heading)$|^MqttOutput[.]'
+tsan_tests='^(Server[A-Za-z]*|DirectAndQueued/ServerWriteMode|ClientTest|PrivilegeTest|SampleQueue|SimDevice|Replay|DeviceManager|UsbAutoAdd|Capture[A-Za-z]*)[.]|^daemon_(protocol|lifecycle|imuctl|hotplug|hostile|gpsd|nmea|mqtt|time|mount|heading|capture)$|^MqttOutput[.]'
 
 "$root/tools/install-deps.sh"
 

@@ -13,6 +13,7 @@
 
 #include "devices/log_csv.hpp"
 #include "devices/mono_clock.hpp"
+#include "devices/replay/replay_files.hpp"
 #include "devices/uri.hpp"
 
 namespace imud {
@@ -36,30 +37,68 @@ ReplayDevice::ReplayDevice(const ReplayConfig& config, std::string uri) : cfg_(c
 ReplayDevice::~ReplayDevice() { stop(); }
 
 void ReplayDevice::open() {
+    files_ = replay_files(cfg_.path);
+    seam_offset_ns_ = 0;
+    have_read_ = false;
+    open_file(0);
+}
+
+void ReplayDevice::open_file(std::size_t index) {
     reader_.reset();
     file_.close();
     file_.clear();
+    file_index_ = index;
+    const std::string& path = files_.at(index);
     // A FIFO or a device node (/dev/zero) never ends, and opening a FIFO waits for a writer:
     // a log is a regular file. stat() does not open it.
     struct stat st {};
-    if (::stat(cfg_.path.c_str(), &st) == 0 && !S_ISREG(st.st_mode))
-        throw DeviceError("replay: cannot open '" + cfg_.path + "': " +
-                          (S_ISDIR(st.st_mode) ? std::strerror(EISDIR) : "not a regular file"));
+    if (::stat(path.c_str(), &st) == 0 && !S_ISREG(st.st_mode))
+        throw DeviceError("replay: cannot open '" + path + "': not a regular file");
     errno = 0;
-    file_.open(cfg_.path, std::ios::binary);
+    file_.open(path, std::ios::binary);
     if (!file_) {
         const int err = errno;
-        throw DeviceError("replay: cannot open '" + cfg_.path +
+        throw DeviceError("replay: cannot open '" + path +
                           "': " + (err ? std::strerror(err) : "open failed"));
     }
     try {
-        reader_ = std::make_unique<ImuLogReader>(file_, cfg_.path);
+        reader_ = std::make_unique<ImuLogReader>(file_, path);
     } catch (const LogError& e) {
         throw DeviceError(std::string("replay: ") + e.what());
     }
 }
 
 bool ReplayDevice::read(Sample& s) {
+    while (true) {
+        if (read_row(s)) {
+            join_seam(s);
+            return true;
+        }
+        // A crash (the capture's open file) leaves at most one torn line, at the end.
+        if (!reader_->torn_last_line().empty()) {
+            ++lines_bad_;
+            report_bad("skipped torn last line: " + reader_->torn_last_line());
+        }
+        if (file_index_ + 1 >= files_.size()) return false;
+        open_file(file_index_ + 1);
+    }
+}
+
+// The files of a capture set follow each other; one from after a reboot starts at a smaller
+// CLOCK_MONOTONIC time: shift it so the stream goes on one sample period later.
+void ReplayDevice::join_seam(Sample& s) {
+    s.t_ns += seam_offset_ns_;
+    if (have_read_ && s.t_ns < last_read_ns_) {
+        const std::int64_t step =
+            info_.rate_hz > 0 ? static_cast<std::int64_t>(1e9 / info_.rate_hz) : 1'000'000;
+        seam_offset_ns_ += last_read_ns_ + step - s.t_ns;
+        s.t_ns = last_read_ns_ + step;
+    }
+    last_read_ns_ = s.t_ns;
+    have_read_ = true;
+}
+
+bool ReplayDevice::read_row(Sample& s) {
     while (true) {
         const std::size_t line_before = reader_->line();
         try {
@@ -108,6 +147,8 @@ void ReplayDevice::start(const DeviceContext& ctx) {
         throw DeviceError(std::string("replay: ") + e.what());  // e.g. no data rows at all
     }
     if (pending_.empty()) throw DeviceError("replay: '" + cfg_.path + "' has no valid data row");
+    if (files_.size() > 1)
+        info_.model = "capture set of " + std::to_string(files_.size()) + " logs";
     file_t0_ns_ = pending_.front().t_ns;
     last_file_t_ns_ = file_t0_ns_;
     if (pending_.size() == 2 && pending_[1].t_ns > pending_[0].t_ns)

@@ -1,5 +1,6 @@
 // The `replay:` device: plays an IMU log (devices/log_csv.hpp formats) back as a live device,
-// in real time, N times faster, or as fast as the consumer takes it.
+// in real time, N times faster, or as fast as the consumer takes it. The path may also be a
+// folder of one device's capture files (imud's [capture]): they play in name order as one stream.
 #pragma once
 
 #include <atomic>
@@ -17,7 +18,7 @@ struct DeviceUri;
 class ImuLogReader;
 
 struct ReplayConfig {
-    std::string path;   ///< the log file, made absolute by from_uri()
+    std::string path;   ///< the log file or capture folder, made absolute by from_uri()
     double speed = 1;   ///< time scale: 1 = real time, 10 = ten times faster; 0 = max
     bool loop = false;  ///< start over at the end (seq and time keep increasing)
 
@@ -46,8 +47,11 @@ public:
     static constexpr std::uint64_t kMaxConsecutiveBad = 10000;
 
 private:
-    void open();           // (re)opens the file and the reader
-    bool read(Sample& s);  // next good row; false at end of file
+    void open();                        // (re)opens the first file and its reader
+    void open_file(std::size_t index);  // files_[index]
+    bool read(Sample& s);               // next good row of the set; false at its end
+    bool read_row(Sample& s);           // next good row of this file; false at its end
+    void join_seam(Sample& s);          // keeps time increasing from file to file
     void run();
     bool emit(Sample s);  // false when the replay must stop
     void set_state(DeviceState st, std::string message = {});
@@ -58,6 +62,11 @@ private:
     DeviceContext ctx_;
     DeviceStatusCell status_;
 
+    std::vector<std::string> files_;  // the log, or a capture folder's files in name order
+    std::size_t file_index_ = 0;
+    std::int64_t seam_offset_ns_ = 0;  // added to the current file's times
+    std::int64_t last_read_ns_ = 0;
+    bool have_read_ = false;
     std::ifstream file_;
     std::unique_ptr<ImuLogReader> reader_;
     std::vector<Sample> pending_;         // read ahead by start()

@@ -1,7 +1,7 @@
 # Integration tests: the real imud and imuctl binaries, real sockets, real processes (Python 3).
 find_program(PYTHON3 NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
 foreach(t protocol lifecycle imuctl replay_equivalence serial hotplug hostile gpsd mqtt nmea time
-          heading mount bno055)
+          heading mount bno055 capture)
   add_test(NAME daemon_${t}
            COMMAND ${PYTHON3} -m unittest -v test_${t}
            WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})

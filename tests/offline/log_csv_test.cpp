@@ -477,6 +477,61 @@ TEST(ImuLogWriter, TimeColumnIsWrittenAndTheLogStillReads) {
     EXPECT_EQ(t, (std::vector<std::int64_t>{5'000'000'000, 5'010'000'000, 5'020'000'000}));
 }
 
+// A crashed writer (imud's capture, a power cut) leaves its last line without a newline.
+TEST(TornLastLine, UnparsableFinalLineWithoutNewlineIsReportedAndSkipped) {
+    const std::string good = kImudHeader + "\n1.0,0,0,0,0,0,9.8,1,2,3\n2.0,0,0,0,0,0,9.8,1,2,3\n";
+    // (the last: the zeros a file system may leave after a power cut)
+    for (const std::string& torn : {std::string("3.0,0,0"), std::string("3.0,0,0,0,0,0,9.8,1,2"),
+                                    std::string("3.0,0,0,0,x"), std::string("\0\0\0", 3)}) {
+        std::istringstream in(good + torn);
+        ImuLogReader r(in, "cut.csv");
+        Sample s;
+        std::size_t n = 0;
+        while (r.next(s)) ++n;
+        EXPECT_EQ(n, 2u) << torn;
+        EXPECT_EQ(r.torn_last_line().rfind("cut.csv:4:", 0), 0u) << r.torn_last_line();
+    }
+}
+
+TEST(TornLastLine, ACompleteFinalLineWithoutNewlineIsARow) {
+    std::istringstream in(kImudHeader + "\n1.0,0,0,0,0,0,9.8,1,2,3\n2.0,0,0,0,0,0,9.8,1,2,3");
+    ImuLogReader r(in, "f.csv");
+    Sample s;
+    std::size_t n = 0;
+    while (r.next(s)) ++n;
+    EXPECT_EQ(n, 2u);
+    EXPECT_EQ(r.torn_last_line(), "");
+}
+
+TEST(TornLastLine, ABadLineInTheMiddleIsStillAnError) {
+    expect_log_error([] { read_all_imu(kImudHeader + "\n1.0,0,0\n2.0,0,0,0,0,0,9.8,1,2,3\n"); },
+                     "f.csv:2:8", "too few fields");
+    // and a bad last line that has its newline was written whole: an error too
+    expect_log_error(
+        [] { read_all_imu(kImudHeader + "\n1.0,0,0,0,0,0,9.8,1,2,3\n2.0,0,x,0,0,0,9.8,1,2,3\n"); },
+        "f.csv:3:7", "not a number");
+}
+
+TEST(ImuLogWriter, SeqColumnGoesBeforeTimeAndIsIgnoredByTheReader) {
+    std::ostringstream out;
+    {
+        ImuLogWriter w(out, true, true, true);
+        Sample s;
+        s.valid = kHasGyr | kHasAcc;
+        s.seq = 41;
+        s.t_ns = 1'000'000'000;
+        w.write(s, "2026-12-21T17:10:03.123456Z");
+        s.seq = 42;
+        s.t_ns += 1'000'000;
+        w.write(s);
+    }
+    const std::string text = out.str();
+    EXPECT_EQ(text.substr(0, text.find('\n')), kImudHeader + ",temp_c,seq,time");
+    EXPECT_NE(text.find(",nan,41,2026-12-21T17:10:03.123456Z\n"), std::string::npos) << text;
+    EXPECT_NE(text.find(",nan,42,\n"), std::string::npos) << text;
+    EXPECT_EQ(read_all_imu(text).size(), 2u);
+}
+
 TEST(ImuLogWriter, EmptyRecordingIsHeaderOnly) {
     std::ostringstream out;
     ImuLogWriter w(out, false);

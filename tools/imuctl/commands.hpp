@@ -46,5 +46,6 @@ void register_status(CLI::App& app, GlobalOptions& g);
 void register_record(CLI::App& app, GlobalOptions& g);
 void register_add_remove(CLI::App& app, GlobalOptions& g);
 void register_hotplug(CLI::App& app, GlobalOptions& g);
+void register_capture(CLI::App& app, GlobalOptions& g);
 
 }  // namespace imuctl

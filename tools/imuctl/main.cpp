@@ -25,6 +25,7 @@ int run(int argc, char** argv) {
     imuctl::register_record(app, g);
     imuctl::register_add_remove(app, g);
     imuctl::register_hotplug(app, g);
+    imuctl::register_capture(app, g);
     imuctl::register_process(app, g);
     imuctl::register_evaluate(app, g);
     imuctl::register_calibrate_mag(app, g);

@@ -49,11 +49,18 @@ ImuLog read_imu_log(const std::string& path) {
         log.has_mag = reader.has_mag_columns();
         imud::Sample s;
         while (reader.next(s)) log.samples.push_back(s);
+        report_torn_line(reader);
     } catch (const imud::LogError& e) {
         throw Failure(kInputError, e.what());
     }
     if (in.stream().bad()) throw Failure(kInputError, "error reading " + in.name());
     return log;
+}
+
+// A log cut off by a crash (imud's capture): the rows before it are good.
+void report_torn_line(const imud::ImuLogReader& reader) {
+    if (!reader.torn_last_line().empty())
+        std::cerr << "imuctl: skipped torn last line: " << reader.torn_last_line() << "\n";
 }
 
 std::size_t CsvTable::index(std::string_view n) const {

@@ -55,6 +55,8 @@ struct ImuLog {
 
 /// Reads an ImuLogReader file; LogError becomes Failure(kInputError) with file:line:col.
 ImuLog read_imu_log(const std::string& path);
+/// After the last row: says on stderr that a torn last line (a crashed writer's) was skipped.
+void report_torn_line(const imud::ImuLogReader& reader);
 
 /// A numeric CSV read completely, column-wise (evaluate and cut need random access by row).
 struct CsvTable {

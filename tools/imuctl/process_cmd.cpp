@@ -95,6 +95,7 @@ void run_process(const ProcessOptions& o, const GlobalOptions& g) {
         if (head.size() == kRateWindow)
             while (reader.next(s)) step(s);
         out.stream().write(buf.data(), static_cast<std::streamsize>(buf.size()));
+        report_torn_line(reader);
     } catch (const imud::LogError& e) {
         throw Failure(kInputError, e.what());
     }
