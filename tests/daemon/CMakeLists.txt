@@ -15,7 +15,7 @@ endforeach()
 add_executable(daemon_unit_tests config_test.cpp device_manager_test.cpp state_store_test.cpp
                nmea_config_test.cpp heading_reference_test.cpp position_config_test.cpp
                mount_config_test.cpp device_mount_test.cpp usb_autoadd_test.cpp wall_clock_test.cpp
-               device_state_test.cpp)
+               device_state_test.cpp capture_test.cpp)
 target_link_libraries(daemon_unit_tests PRIVATE imud_daemon GTest::gtest_main)
 gtest_discover_tests(daemon_unit_tests DISCOVERY_TIMEOUT 30)
 
