@@ -198,6 +198,9 @@ device (state, driver, rate, method, samples, dropped). With *--json*:
 
 *imuctl record* [*-d* _PATH_] [*-n* _N_] [*-t* _SECONDS_] _FILE_
 
+(For recording inside the daemon, every sample of every device, losing none to
+a slow client: *imuctl capture*.)
+
 Record a device's raw samples to a CSV log in the imud IMU format (header
 *t_s,gyr_x_rad_s,...,mag_z_uT,temp_c,time*: gyroscope, accelerometer,
 magnetometer, temperature; SI units, "nan" where a sample has no reading; *t_s* from the daemon's
@@ -242,6 +245,27 @@ of that device, if any.
 Close a device in the running daemon and save its estimator state
 (privileged). _PATH_ may also be its URI or stable id.
 
+## imuctl capture
+
+*imuctl capture start* [*--dir* _DIR_] [_DEVICE_...]++
+*imuctl capture stop*++
+*imuctl capture status*
+
+The daemon's flight recorder (*?CAPTURE*, privileged): every raw sample of
+the captured devices to rotating CSV files, one folder per device
+(*imud.conf*(5), THE [capture] TABLE). *start* captures the named devices
+(default: every device) into _DIR_ (default: the *[capture]* *dir*; one of the
+two is needed), restarting a running capture with these settings; *stop*
+writes what is queued and closes the files. Each prints whether capture is on
+and, per device, its state ("writing", "failed" with the error, "stopped"), the
+file being written, its bytes, the records written and those dropped (the
+storage stalled or failed; samples to clients are not affected). With
+*--json* the *CAPTURE* object. A folder is played back with
+*replay:*_DIR_/_DEVICE_ (*imud*(8)).
+
+*--dir* _DIR_
+	The folder (made absolute here).
+
 ## imuctl hotplug
 
 *imuctl hotplug add* _DEVNODE_++
@@ -263,9 +287,12 @@ without the privilege, exits 5.
 An IMU log is a CSV file with the columns *t_s*, *gyr_x_rad_s*,
 *gyr_y_rad_s*, *gyr_z_rad_s*, *acc_x_m_s2*, *acc_y_m_s2*, *acc_z_m_s2*, and
 optionally *mag_x_uT*, *mag_y_uT*, *mag_z_uT* and *temp_c*, in any order,
-other columns ignored (what *imuctl record* writes, and what the BROAD trials
-contain), or the Fusion example CSV (*Time (s)*, *Gyroscope X (deg/s)*, ...).
-"-" reads standard input. Errors name the file, line and column.
+other columns ignored (what *imuctl record* and the daemon's capture write, and
+what the BROAD trials contain), or the Fusion example CSV (*Time (s)*,
+*Gyroscope X (deg/s)*, ...). "-" reads standard input. Errors name the file,
+line and column. A torn last line (the final line without its newline that does
+not parse: a capture file cut off by a power cut) is skipped with a note on
+standard error; the rows before it are used.
 
 ## imuctl process
 

@@ -93,7 +93,7 @@ stream resumes. Other clients are not affected.
 
 # PRIVILEGES
 
-*?SET*, *?RESET*, *?ADD* and *?REMOVE* change the daemon. They are accepted
+*?SET*, *?RESET*, *?ADD*, *?REMOVE* and *?CAPTURE* change the daemon. They are accepted
 only from a peer (as the kernel reports it, SO_PEERCRED) that is root, has the
 daemon's own uid, or belongs to the configured *group* (as its primary group
 or a supplementary one). Others get *ERROR* "permission denied: SET needs root
@@ -408,6 +408,56 @@ a *DEVICE* object with "event":"add"; watching clients get it as an event too.
 *{"device":"PATH"}* (required; the URI or stable id work too): stops the
 device and saves its estimator state. Reply: a *DEVICE* object with
 "event":"remove" and "state":"stopped".
+
+## ?CAPTURE (privileged)
+
+The flight recorder (*imud.conf*(5), THE [capture] TABLE): every raw sample of
+the captured devices to rotating CSV files. *{"action":"start"}* starts it (a
+running capture is restarted with the new settings), *{"action":"stop"}* writes
+what is queued and closes the files, *{"action":"status"}* (the default, also
+*?CAPTURE;*) only reports. *start* takes, each optional (default: the value
+of the [capture] table):
+
+[[ *Name*
+:[ *Type*
+:< *Description*
+|  dir
+:  string
+:  absolute path of the folder (one subfolder per device); required when imud.conf has no [capture] dir
+|  devices
+:  array
+:  device names (*path*) to capture; empty or absent: every device
+|  max_bytes
+:  integer
+:  per file, in [1024, 2^40]
+|  max_files
+:  integer
+:  per device, the oldest removed; 0 = no limit
+
+A folder that cannot be created or written is an *ERROR*. Reply, to every
+action: a *CAPTURE* object:
+
+[[ *Name*
+:[ *Type*
+:< *Description*
+|  active
+:  boolean
+:  capturing now
+|  dir, max_bytes, max_files
+:  -
+:  the settings (the last ones when stopped)
+|  only
+:  array
+:  the *devices* asked for; empty: every device
+|  devices
+:  array
+:  one object per device captured since the last start: *device*, *state* ("writing", "failed", "stopped"), *file* (the open or last file), *bytes* (of that file), *records* (written), *dropped* (lost: queue full or writing failed), *files* (opened), *error* (while failing)
+
+```
+?CAPTURE={"action":"start","dir":"/var/lib/imud/capture","devices":["sim0"]};
+{"class":"CAPTURE","active":true,"dir":"/var/lib/imud/capture",
+ "max_bytes":67108864,"max_files":20,"only":["sim0"],"devices":[]}
+```
 
 # REPORTS
 
@@ -915,6 +965,16 @@ state.
 :  array
 :  -
 :  the magnetometer's, when it differs from *mount*
+|  capture
+:  No
+:  string
+:  -
+:  while the device is captured (*?CAPTURE*): "writing", "failed" (storage full or failing: records are dropped, writing is retried every second) or "stopped"
+|  capture_dropped
+:  No
+:  integer
+:  -
+:  with *capture*: capture records lost since the capture started (its queue full or storage failing); the samples to clients are never affected
 |  event
 :  No
 :  string
@@ -1022,7 +1082,7 @@ $ socat - UNIX-CONNECT:/run/imud/imud.sock
 ?FOO
 {"class":"ERROR",
  "message":"unknown request ?FOO (known: VERSION DEVICES WATCH
- POLL BIAS GET SET RESET ADD REMOVE)"}
+ POLL BIAS GET SET RESET ADD REMOVE CAPTURE)"}
 ```
 
 (Long lines are broken here for the page; on the socket every object is one

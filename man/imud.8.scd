@@ -51,7 +51,9 @@ to learn the bias anew.
 One thread per device (reading only), one estimator thread (every estimator;
 it takes the whole queue at once, in batches), one socket thread (epoll: accepting,
 requests, flushing), and the main thread (signals, periodic state saves,
-the systemd watchdog, configuration reload).
+the systemd watchdog, configuration reload). With capture on (*--capture*,
+*[capture]*), one writer thread writes the raw samples the estimator thread
+queues for it.
 
 # OPTIONS
 
@@ -62,6 +64,15 @@ the systemd watchdog, configuration reload).
 	*--config* must exist. *--config ""* reads no file at all: the command
 	line alone (tests, demos). A directory, FIFO or device node given as the
 	file (or found at the default path) is refused: imud exits saying so.
+
+*--capture* _DIR_
+	Record every raw sample of every device to rotating CSV files in _DIR_
+	(the flight recorder; relative to the working directory), one folder per
+	device: _DIR_/_NAME_/_NAME_-_YYYYmmddTHHMMSS_-_NNNN_.csv. Replaces the
+	*dir* of the *[capture]* table (*imud.conf*(5)), whose other keys (size
+	and number of files, which devices) apply, else their defaults. Started,
+	stopped and shown at run time with *imuctl capture*. A folder that cannot
+	be created or written is logged and imud runs without capture.
 
 *-F*, *--foreground*
 	Stay in the foreground. *imud* never forks and always logs to standard
@@ -198,6 +209,18 @@ _/run/imud/imud.sock_
 	configuration's *group*. Members of that group, root and imud's own user
 	may send the requests that change the daemon (*?SET*, *?RESET*, *?ADD*,
 	*?REMOVE*); everyone who can open the socket may read.
+
+_DIR_/_NAME_/_NAME_-_YYYYmmddTHHMMSS_-_NNNN_.csv
+	The capture files of device _NAME_ (*--capture*, *[capture]*; characters
+	of the name other than letters, digits, *-*, *\_* and *.* become *\_*): the
+	UTC time the file was opened and a counter that goes on from the files
+	already there, so the names sort in time order. The columns of *imuctl
+	record* plus *seq*, the sample's own sequence number (a gap is a sample
+	the daemon lost before capture), before *time*. Plain CSV, not
+	compressed. Each write is whole rows; the open file is written every
+	100 ms and synced every second, a full one synced and closed. After a
+	SIGKILL every file is complete; after a power cut the open one may end in
+	a torn line, which *replay:* and *imuctl* skip.
 
 _/var/lib/imud/<id>.json_
 	The saved estimator state of the device with stable id _<id>_ (the
@@ -344,13 +367,19 @@ imud then does not start. The presets and the frame are in *imud.conf*(5).
 	*sampling_frequency*, *profile*, *mag_disturbance*.
 
 *replay:*_file_[*?speed=*_1_|_N_|*max*[*&loop=*_0_|_1_]]
-	Play back an IMU log as written by *imuctl record* (columns *t_s*,
+	Play back an IMU log as written by *imuctl record* or the capture
+	(*--capture*), or a folder of one device's capture files (_DIR_/_NAME_),
+	played in name order (their time order) as one stream: a file whose
+	times start before the previous one's end (a reboot between them) is
+	shifted to follow it one sample period later (columns *t_s*,
 	*gyr\_{x,y,z}\_rad\_s*, *acc\_{x,y,z}\_m\_s2*, optionally *mag\_{x,y,z}\_uT* and
 	*temp_c*; the Fusion example CSV is read too). *speed=1* is real time,
 	_N_ is N times faster, *max* as fast as the estimator takes the samples
 	without ever dropping one (the estimates then equal *imuctl process* on
 	the same file). *loop=1* starts over at the end. Malformed lines are
-	skipped and counted (*lines_bad*). The path is relative to imud's working
+	skipped and counted (*lines_bad*); so is a torn last line, the final line
+	without its newline that does not parse (a writer cut off by a crash or
+	a power cut), and the rest of the file plays. The path is relative to imud's working
 	directory. The stable id is replay-_absolute path_.
 
 *serial:*_node_*?protocol=*_P_[*&baud=*_B_][*&*_key_*=*_value_...]

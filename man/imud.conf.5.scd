@@ -282,6 +282,49 @@ rate = 10
 	ATT objects per second and device, in [0.01, 1000], unless a client's
 	WATCH gives its own *rate*. Default: 10.
 
+# THE [capture] TABLE
+
+The flight recorder: every raw sample of the captured devices (in the
+sensor's frame, before *mount* and the estimator, with its *t_s*, wall-clock
+*time*, *seq* and validity, a group without a reading written as "nan") goes
+to rotating CSV files, one set per device, in the IMU log format that
+*replay:* and *imuctl process* read. Off unless *dir* is given (or imud is
+started with *--capture*, *imud*(8)); *imuctl capture* starts and stops it at
+run time.
+
+```
+[capture]
+dir = "/var/lib/imud/capture"
+max_bytes = 67108864
+max_files = 20
+devices = ["imu"]
+```
+
+It never slows a device or a client: the estimator thread only queues the
+records (at most 32768) for a writer thread of its own. When the storage
+stalls or fails (a full or slow disk, EIO), records are dropped and counted:
+*capture_dropped* of the device in *?DEVICES*, state "failed" (*imud-protocol*(7));
+the failure is logged once, writing is retried every second and resumes by
+itself. Files are plain CSV (not compressed): the open one stays readable
+after a crash.
+
+*dir* = _string_
+	The folder, an absolute path; created if missing (and given to *user*).
+	Device _NAME_'s files are _dir_/_NAME_/_NAME_-_YYYYmmddTHHMMSS_-_NNNN_.csv
+	(*imud*(8), FILES). Required in the table.
+
+*max_bytes* = _integer_
+	Size of one file in bytes, in [1024, 1099511627776]: a row that would
+	take a file past it goes to a new file. Default: 67108864 (64 MiB).
+
+*max_files* = _integer_
+	Files kept per device, in [0, 1000000]: when a new file is opened, the
+	oldest beyond this many are removed. 0 = no limit. Default: 20.
+
+*devices* = _array of strings_
+	The device names (their *path* in the protocol) to capture. Default:
+	every device.
+
 # THE [nmea] TABLE
 
 NMEA 0183 sentences for chartplotters, autopilots and gpsd, over UDP and TCP.
@@ -696,6 +739,7 @@ follows:
 - *socket*, *state_dir*, *group*, *user*, *queue_capacity*,
   *client_buffer_kib*, *max_clients*, *max_clients_per_uid* and
   *first_request_timeout_s* need a restart (imud warns when *socket* changed).
+- *[capture]* needs a restart or *imuctl capture start*; imud warns.
 - *[position]*, *[gpsd]* and *[nmea]* need a restart; imud warns that it keeps
   the running ones.
 - *[mqtt]* needs a restart; imud warns that it keeps the running MQTT output,

@@ -132,7 +132,8 @@ TEST(ParseRequest, OversizeIsRejected) {
 }
 
 TEST(ParseRequest, PrivilegedNames) {
-    for (const char* n : {"SET", "RESET", "ADD", "REMOVE"}) EXPECT_TRUE(is_privileged_request(n));
+    for (const char* n : {"SET", "RESET", "ADD", "REMOVE", "CAPTURE"})
+        EXPECT_TRUE(is_privileged_request(n));
     for (const char* n : {"VERSION", "DEVICES", "WATCH", "POLL", "BIAS", "GET"}) {
         EXPECT_FALSE(is_privileged_request(n));
     }
