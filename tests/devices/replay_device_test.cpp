@@ -204,6 +204,46 @@ TEST(Replay, NonRegularFilesAreRefusedAtOnce) {
     }
 }
 
+// A capture folder: one device's files, played in name order as one stream; a file from after a
+// reboot (its times start lower) follows one period later; a torn last line is skipped.
+TEST(Replay, ACaptureFolderPlaysItsFilesInNameOrderAsOneStream) {
+    test::TempDir dir;
+    dir.write("sim0-20261221T100000-0000.csv", kHeader + rows(4, 0.01, 50.0));
+    dir.write("sim0-20261221T100001-0001.csv", kHeader + rows(3, 0.01, 50.04) + "50.07,0.1,");
+    dir.write("sim0-20261221T110000-0002.csv", kHeader + rows(2, 0.01, 3.0));  // after a reboot
+    dir.write("notes.txt", "not a log");
+    auto dev = make("replay:" + dir.path.string() + "?speed=max");
+    SampleQueue q(64);
+    test::StatusLog log;
+    dev->start({&q, 0, log.callback()});
+    const auto got = drain_until_end(*dev, q, log);
+    ASSERT_EQ(got.size(), 9u);
+    for (std::size_t i = 1; i < got.size(); ++i) {
+        EXPECT_EQ(got[i].seq, i);
+        EXPECT_NEAR(static_cast<double>(got[i].t_ns - got[i - 1].t_ns), 1e7, 2) << i;
+    }
+    EXPECT_DOUBLE_EQ(got[4].gyr[0], 0.0);  // the second file's first row
+    EXPECT_DOUBLE_EQ(got[8].gyr[0], 0.001);
+    EXPECT_EQ(dev->stats().at("lines_bad"), 1u);  // the torn line
+    bool reported = false;
+    for (const auto& st : log.copy())
+        reported = reported || st.message.find("torn last line") != std::string::npos;
+    EXPECT_TRUE(reported);
+    EXPECT_EQ(dev->status().state, DeviceState::ended);
+}
+
+TEST(Replay, AFolderWithoutLogsIsRefused) {
+    test::TempDir dir;
+    dir.write("notes.txt", "x");
+    SampleQueue q(4);
+    try {
+        make("replay:" + dir.path.string())->start({&q, 0, {}});
+        FAIL() << "no error";
+    } catch (const DeviceError& e) {
+        EXPECT_NE(std::string(e.what()).find("holds no .csv log"), std::string::npos) << e.what();
+    }
+}
+
 // Rows that are all rejected used to read "no data rows after the header".
 TEST(Replay, AllRowsRejectedSaysSo) {
     test::TempDir dir;
