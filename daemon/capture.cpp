@@ -18,6 +18,7 @@ Capture::Capture(std::size_t capacity) : capacity_(std::max<std::size_t>(capacit
 Capture::~Capture() { stop(); }
 
 void Capture::start(const CaptureConfig& cfg) {
+    std::lock_guard control(control_mu_);
     if (!cfg.enabled()) throw std::runtime_error("capture: no directory given");
     std::error_code ec;
     std::filesystem::create_directories(cfg.dir, ec);
@@ -25,7 +26,7 @@ void Capture::start(const CaptureConfig& cfg) {
     if (::access(cfg.dir.c_str(), W_OK | X_OK) != 0)
         throw std::runtime_error("capture: cannot write to " + cfg.dir + ": " +
                                  std::error_code(errno, std::generic_category()).message());
-    stop();
+    stop_locked();
     std::lock_guard lock(mu_);
     cfg_ = cfg;
     devs_.clear();
@@ -39,6 +40,11 @@ void Capture::start(const CaptureConfig& cfg) {
 }
 
 void Capture::stop() {
+    std::lock_guard control(control_mu_);
+    stop_locked();
+}
+
+void Capture::stop_locked() {
     {
         std::lock_guard lock(mu_);
         if (!thread_.joinable()) return;

@@ -77,12 +77,14 @@ private:
         bool failing = false;
     };
 
+    void stop_locked();  // under control_mu_
     void run();
     void write_batch(std::vector<CaptureRecord>& batch);
     void write_device(std::uint32_t dev, std::span<const CaptureRecord> records);
     std::uint32_t device_index_locked(const std::string& name);
 
     const std::size_t capacity_;
+    std::mutex control_mu_;  // start() and stop() one at a time (server and main thread)
     mutable std::mutex mu_;
     std::condition_variable cv_;
     CaptureConfig cfg_;
