@@ -20,7 +20,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-[[noreturn]] void throw_errno(int err, const std::string& what) {
+[[noreturn]] void capture_fail_errno(int err, const std::string& what) {
     throw std::system_error(err, std::generic_category(), what);
 }
 
@@ -90,16 +90,16 @@ std::string CaptureFiles::next_path() {
 void CaptureFiles::open_next() {
     std::error_code ec;
     fs::create_directories(folder_, ec);
-    if (ec) throw_errno(ec.value(), "cannot create " + folder_);
+    if (ec) capture_fail_errno(ec.value(), "cannot create " + folder_);
     // O_EXCL: never append to (or block on) whatever sits at the name; take the next one.
     std::string path;
     int fd = -1;
     for (int attempt = 0; attempt < 16 && fd < 0; ++attempt) {
         path = next_path();
         fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC | O_NOFOLLOW, 0644);
-        if (fd < 0 && errno != EEXIST) throw_errno(errno, "cannot create " + path);
+        if (fd < 0 && errno != EEXIST) capture_fail_errno(errno, "cannot create " + path);
     }
-    if (fd < 0) throw_errno(EEXIST, "cannot create " + path);
+    if (fd < 0) capture_fail_errno(EEXIST, "cannot create " + path);
     fd_ = fd;
     path_ = path;
     bytes_ = 0;
@@ -140,7 +140,7 @@ void CaptureFiles::write_all(const std::string& text) {
         // Leave only whole lines behind: cut off what this call wrote of the text.
         if (done > 0 && ::ftruncate(fd_, static_cast<off_t>(bytes_)) == 0)
             ::lseek(fd_, static_cast<off_t>(bytes_), SEEK_SET);
-        throw_errno(err, "cannot write " + path_);
+        capture_fail_errno(err, "cannot write " + path_);
     }
     bytes_ += text.size();
     dirty_ = true;

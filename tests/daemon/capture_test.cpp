@@ -219,7 +219,7 @@ TEST(CaptureConfig, ParsesTheTableAndNamesBadValues) {
     EXPECT_EQ(c.capture.max_files, 5u);
     EXPECT_EQ(c.capture.devices, (std::vector<std::string>{"sim0", "imu"}));
     EXPECT_FALSE(parse_config("", "imud.conf").capture.enabled());
-    auto error_of = [](const std::string& text) {
+    auto capture_error_of = [](const std::string& text) {
         try {
             parse_config(text, "imud.conf");
         } catch (const ConfigError& e) {
@@ -227,13 +227,14 @@ TEST(CaptureConfig, ParsesTheTableAndNamesBadValues) {
         }
         return std::string();
     };
-    EXPECT_EQ(error_of("[capture]\ndir = \"x\"\n").rfind("imud.conf:2:7: key 'capture.dir'", 0),
-              0u);
-    EXPECT_NE(error_of("[capture]\ndir = \"/x\"\nmax_bytes = 1\n").find("imud.conf:3:13"),
+    EXPECT_EQ(
+        capture_error_of("[capture]\ndir = \"x\"\n").rfind("imud.conf:2:7: key 'capture.dir'", 0),
+        0u);
+    EXPECT_NE(capture_error_of("[capture]\ndir = \"/x\"\nmax_bytes = 1\n").find("imud.conf:3:13"),
               std::string::npos);
-    EXPECT_NE(error_of("[capture]\ndir = \"/x\"\ndevices = [1]\n").find("capture.devices"),
+    EXPECT_NE(capture_error_of("[capture]\ndir = \"/x\"\ndevices = [1]\n").find("capture.devices"),
               std::string::npos);
-    EXPECT_NE(error_of("[capture]\nmax_files = 2\n").find("dir"), std::string::npos);
+    EXPECT_NE(capture_error_of("[capture]\nmax_files = 2\n").find("dir"), std::string::npos);
 }
 
 }  // namespace
