@@ -140,6 +140,18 @@ TEST(CaptureFiles, GoesOnAfterTheFilesAlreadyThereAndSkipsWhatSitsAtItsName) {
     EXPECT_EQ(names[1], again.file());
 }
 
+TEST(CaptureFiles, AFifoAmongTheFilesIsNeverOpened) {
+    TempDir tmp;
+    fs::create_directories(tmp.path / "dev");
+    const std::string fifo = (tmp.path / "dev" / "dev-20260101T000000-0000.csv").string();
+    ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+    CaptureFiles files(tmp.path.string(), "dev", 1 << 20, 0);
+    std::string error;
+    ASSERT_EQ(files.write(records(0, 3), error), 3u) << error;  // (would block on the FIFO)
+    EXPECT_NE(files.file().find("-0001.csv"), std::string::npos) << files.file();
+    EXPECT_TRUE(fs::is_fifo(fifo));
+}
+
 TEST(CaptureFiles, AFailureIsReportedAndTheNextWriteRecovers) {
     TempDir tmp;
     const fs::path folder = tmp.path / "dev";
