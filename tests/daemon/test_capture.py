@@ -203,6 +203,10 @@ class CaptureTest(DaemonTest):
         written = st["devices"][0]["records"]
         self.assertEqual(row_count(os.path.join(cap, "sim0")), written, "every record is in the files")
         self.assertEqual(st["devices"][0]["state"], "stopped")
+        # A start without names captures every device again (not the last start's choice).
+        d.imuctl("capture", "start", "--dir", cap)
+        wait_until(lambda: os.path.isdir(os.path.join(cap, "sim1")), what="sim1 captured too")
+        self.assertEqual(sorted(s["device"] for s in capture_status(d)["devices"]), ["sim0", "sim1"])
         # Unprivileged peers may not: ?CAPTURE changes the daemon.
         if os.geteuid() == 0:
             os.chmod(d.socket, 0o666)

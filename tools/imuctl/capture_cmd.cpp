@@ -49,7 +49,7 @@ void register_capture(CLI::App& app, GlobalOptions& g) {
     start->callback([&g, o] {
         nlohmann::json args{{"action", "start"}};
         if (!o->dir.empty()) args["dir"] = std::filesystem::absolute(o->dir).lexically_normal();
-        if (!o->devices.empty()) args["devices"] = o->devices;
+        args["devices"] = o->devices;  // none named: every device (not the last start's)
         auto c = connect(g);
         print_capture(ask(*c, request_line("CAPTURE", args), "CAPTURE"), g);
     });
