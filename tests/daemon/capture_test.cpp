@@ -3,13 +3,17 @@
 // counted when full, never blocking the caller) and the [capture] table.
 #include "daemon/capture.hpp"
 
+#include <sys/resource.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
+#include <csignal>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 #include <thread>
 
@@ -165,6 +169,35 @@ TEST(CaptureFiles, AFailureIsReportedAndTheNextWriteRecovers) {
     error.clear();
     EXPECT_EQ(files.write(records(5, 5), error), 5u) << error;
     EXPECT_EQ(seqs_in(files_in(folder)), (std::vector<std::uint64_t>{5, 6, 7, 8, 9}));
+}
+
+// (in the child) 100 rows into a file that may not grow past 3000 bytes: exits 0 when the
+// write failed and said so.
+[[noreturn]] void write_past_the_size_limit(const std::string& dir) {
+    ::signal(SIGXFSZ, SIG_IGN);  // EFBIG instead of the signal
+    rlimit lim{3000, 3000};
+    ::setrlimit(RLIMIT_FSIZE, &lim);
+    CaptureFiles files(dir, "dev", 1 << 20, 0);
+    std::string error;
+    const std::size_t n = files.write(records(0, 100), error);
+    std::_Exit(n == 0 && error.find("cannot write") != std::string::npos ? 0 : 1);
+}
+
+// A disk that fills in the middle of a write(2): the part of a row that got in is cut off again,
+// so the file holds whole rows only. RLIMIT_FSIZE makes the short write (in a child process, as
+// the limit covers every file the process writes).
+TEST(CaptureFiles, AWriteThatFillsTheDiskLeavesOnlyWholeRows) {
+    TempDir tmp;
+    const std::string dir = tmp.path.string();
+    EXPECT_EXIT(write_past_the_size_limit(dir), ::testing::ExitedWithCode(0), "");
+    const auto names = files_in(tmp.path / "dev");
+    ASSERT_EQ(names.size(), 1u);
+    std::ifstream in(names[0]);
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    ASSERT_FALSE(text.empty());
+    EXPECT_EQ(text.back(), '\n');  // the header alone: the batch did not fit, none of it stays
+    EXPECT_LT(text.size(), 3000u);
+    EXPECT_TRUE(seqs_in(names).empty());
 }
 
 TEST(Capture, RecordNeverBlocksAndCountsWhatAFullQueueDrops) {
