@@ -96,6 +96,27 @@ std::string capture_request(Capture* capture, const json& args) {
     return ipc::json_line(capture_json(*capture));
 }
 
+bool capture_later(Capture* capture, DeviceOpener& opener, const json& args,
+                   const ipc::Reply& reply) {
+    auto answer = [capture, args, reply] {
+        try {
+            reply({capture_request(capture, args)});
+        } catch (const std::exception& e) {
+            reply({ipc::encode_error(e.what())});
+        }
+    };
+    const json action = args.is_object() ? args.value("action", json("status")) : json();
+    if (!capture || action == "status" || (action != "start" && action != "stop")) {
+        answer();  // no waiting: status, or an error at once
+        return true;
+    }
+    if (!opener.post(answer))
+        reply(
+            {ipc::encode_error("?CAPTURE: imud is stopping, or too many requests are queued; "
+                               "try again")});
+    return true;
+}
+
 void prepare_capture(Capture& capture, const CaptureConfig& cfg, const std::string& user) {
     capture.set_defaults(cfg);
     if (!cfg.enabled()) return;

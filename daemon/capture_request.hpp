@@ -7,6 +7,8 @@
 #include <nlohmann/json.hpp>
 
 #include "daemon/capture.hpp"
+#include "daemon/device_opener.hpp"
+#include "ipc/server.hpp"
 
 namespace imud {
 
@@ -15,6 +17,13 @@ namespace imud {
 /// keys keep the configured values. Throws std::invalid_argument for a bad request and
 /// std::runtime_error when the capture cannot start (both become ERROR replies).
 std::string capture_request(Capture* capture, const nlohmann::json& args);
+
+/// ?CAPTURE as the server hands it over (ipc::Handler::handle_later): status is answered at
+/// once; start and stop (which wait for the writer thread, hence for the disk) run on the
+/// DeviceOpener's thread, so that a stalled disk never holds up the server thread. Always
+/// true (the request is taken); `reply` gets the CAPTURE line or an ERROR.
+bool capture_later(Capture* capture, DeviceOpener& opener, const nlohmann::json& args,
+                   const ipc::Reply& reply);
 
 /// The CAPTURE object: whether it runs, its settings, and per device state, file, bytes,
 /// records, dropped and files.

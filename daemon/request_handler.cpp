@@ -77,7 +77,6 @@ std::vector<std::string> RequestHandler::handle(const ipc::Request& r, const ipc
         if (r.name == "SET") return set(r);
         if (r.name == "RESET") return reset(r);
         if (r.name == "REMOVE") return remove(r);
-        if (r.name == "CAPTURE") return {capture_request(capture_, r.args)};
         return {ipc::encode_error("?" + r.name + " is not handled by this daemon")};
     } catch (const std::exception& e) {
         return {ipc::encode_error(e.what())};
@@ -181,6 +180,7 @@ std::vector<std::string> RequestHandler::reset(const ipc::Request& r) {
 }
 
 bool RequestHandler::handle_later(const ipc::Request& r, const ipc::Peer&, ipc::Reply reply) {
+    if (r.name == "CAPTURE") return capture_later(capture_, opener_, r.args, reply);
     if (r.name != "ADD") return false;
     DeviceConfig cfg;
     try {
