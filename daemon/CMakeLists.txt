@@ -8,7 +8,8 @@ add_library(imud_daemon STATIC
   capture.cpp capture_config.cpp capture_files.cpp capture_request.cpp)
 target_include_directories(imud_daemon PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(imud_daemon PUBLIC imud_estimator imud_devices imud_ipc
-                      PkgConfig::TOMLPP PkgConfig::SYSTEMD nlohmann_json::nlohmann_json Threads::Threads)
+                      PkgConfig::TOMLPP PkgConfig::SYSTEMD nlohmann_json::nlohmann_json Threads::Threads
+                      PkgConfig::ZLIB)
 
 add_executable(imud main.cpp)
 target_link_libraries(imud PRIVATE imud_daemon CLI11::CLI11)

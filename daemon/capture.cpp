@@ -176,8 +176,12 @@ void Capture::write_device(std::uint32_t dev, std::span<const CaptureRecord> rec
         error = "";  // still waiting to retry: drop without trying
     } else {
         if (!w.files)
-            w.files = std::make_unique<CaptureFiles>(cfg.dir, name, cfg.max_bytes, cfg.max_files);
+            w.files = std::make_unique<CaptureFiles>(cfg.dir, name, cfg.max_bytes, cfg.max_files,
+                                                     cfg.gzip);
         written = w.files->write(records, error);
+        // Rare (the disk filled while compressing): the plain file stays, readable as it is.
+        if (std::string why = w.files->take_compress_error(); !why.empty())
+            log::warn("capture of " + name + ": " + why + "; the file stays uncompressed");
     }
     const bool failed = written < records.size();
     if (failed && !error.empty()) {

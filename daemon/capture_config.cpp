@@ -24,7 +24,8 @@ std::string capture_dir_argument(const std::string& dir) {
 CaptureConfig parse_capture_config(const std::string& source, const toml::node& n) {
     const toml::table* t = n.as_table();
     if (!t) capcv::fail(source, n, "capture", "expected a table: [capture]");
-    capcv::check_keys(source, *t, "capture.", {"dir", "max_bytes", "max_files", "devices"});
+    capcv::check_keys(source, *t, "capture.",
+                      {"dir", "max_bytes", "max_files", "devices", "compress"});
     CaptureConfig c;
     const toml::node* dir = t->get("dir");
     if (!dir) capcv::fail(source, n, "capture", "expected dir = \"/var/lib/imud/capture\"");
@@ -38,6 +39,13 @@ CaptureConfig parse_capture_config(const std::string& source, const toml::node& 
                                        static_cast<std::int64_t>(CaptureConfig::kMaxBytes));
     if (const toml::node* v = t->get("max_files"))
         c.max_files = capcv::get_count(source, *v, "capture.max_files", 0, 1000000);
+    if (const toml::node* v = t->get("compress")) {
+        const std::string how = capcv::get_string(source, *v, "capture.compress");
+        if (how != "gzip" && how != "none")
+            capcv::fail(source, *v, "capture.compress",
+                        "'" + how + "': expected \"gzip\" or \"none\"");
+        c.gzip = how == "gzip";
+    }
     if (const toml::node* v = t->get("devices")) {
         const toml::array* a = v->as_array();
         if (!a) capcv::fail(source, *v, "capture.devices", "expected a list of device names");

@@ -15,6 +15,7 @@ struct CaptureConfig {
     std::uint64_t max_bytes = 64ull << 20;  ///< per file [bytes]: a full file is closed
     std::size_t max_files = 20;             ///< per device; the oldest removed; 0 = no limit
     std::vector<std::string> devices;       ///< device names (as in DEVICES); empty = all
+    bool gzip = false;  ///< compress each full file once closed (NAME-...-NNNN.csv.gz; zlib)
 
     bool enabled() const { return !dir.empty(); }
     /// True when `device` is one of `devices` (or `devices` is empty).

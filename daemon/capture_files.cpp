@@ -3,9 +3,11 @@
 #include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
+#include <zlib.h>
 
 #include <algorithm>
 #include <cerrno>
+#include <cstring>
 #include <ctime>
 #include <filesystem>
 #include <system_error>
@@ -24,8 +26,9 @@ namespace {
     throw std::system_error(err, std::generic_category(), what);
 }
 
-// "NAME-YYYYmmddTHHMMSS-NNNN.csv" → NNNN, or -1 for any other name.
-long long capture_counter_of(const std::string& file, const std::string& stem) {
+// "NAME-YYYYmmddTHHMMSS-NNNN.csv" (or .csv.gz) → NNNN, or -1 for any other name.
+long long capture_counter_of(std::string file, const std::string& stem) {
+    if (file.ends_with(".csv.gz")) file.resize(file.size() - 3);
     const std::string prefix = stem + "-";
     if (file.size() < prefix.size() + 21 || file.compare(0, prefix.size(), prefix) != 0 ||
         file[prefix.size() + 15] != '-' || !file.ends_with(".csv"))
@@ -35,7 +38,50 @@ long long capture_counter_of(const std::string& file, const std::string& stem) {
     return std::stoll(rest.substr(0, 15));
 }
 
+// Compresses `path` to `path`.gz (written as .gz.tmp, synced, renamed), then removes `path`.
+// On failure the plain file stays and the reason is returned.
+std::string capture_gzip_file(const std::string& path) {
+    const std::string gz = path + ".gz", tmp = gz + ".tmp";
+    const int in = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+    if (in < 0) return "cannot read " + path + ": " + std::strerror(errno);
+    const int out =
+        ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC | O_NOFOLLOW, 0644);
+    const int zfd = out >= 0 ? ::dup(out) : -1;
+    gzFile z = zfd >= 0 ? gzdopen(zfd, "wb1") : nullptr;  // level 1: cheap, still ~3x
+    std::string why;
+    if (!z) why = "cannot create " + tmp + ": " + std::strerror(errno ? errno : ENOMEM);
+    char buf[1 << 16];
+    for (ssize_t n; why.empty() && (n = ::read(in, buf, sizeof buf)) != 0;) {
+        if (n < 0 && errno == EINTR) continue;
+        if (n < 0 || gzwrite(z, buf, static_cast<unsigned>(n)) != n)
+            why = "cannot compress " + path + " to " + gz;
+    }
+    if (z && gzclose(z) != Z_OK && why.empty()) why = "cannot write " + gz;
+    if (z == nullptr && zfd >= 0) ::close(zfd);
+    if (why.empty() && ::fsync(out) != 0) why = "cannot write " + gz + ": " + std::strerror(errno);
+    if (out >= 0) ::close(out);
+    ::close(in);
+    if (why.empty() && ::rename(tmp.c_str(), gz.c_str()) != 0)
+        why = "cannot rename " + tmp + ": " + std::strerror(errno);
+    if (!why.empty()) {
+        ::unlink(tmp.c_str());
+        return why;
+    }
+    ::unlink(path.c_str());
+    return {};
+}
+
 }  // namespace
+
+void CaptureFiles::rotate() {
+    close();
+    if (!gzip_ || path_.empty()) return;
+    std::string why = capture_gzip_file(path_);
+    if (why.empty())
+        path_ += ".gz";
+    else
+        compress_error_ = std::move(why);
+}
 
 std::string CaptureFiles::safe_name(const std::string& device) {
     std::string out = device.empty() ? "device" : device;
@@ -49,8 +95,8 @@ std::string CaptureFiles::safe_name(const std::string& device) {
 }
 
 CaptureFiles::CaptureFiles(std::string dir, const std::string& device, std::uint64_t max_bytes,
-                           std::size_t max_files)
-    : stem_(safe_name(device)), max_bytes_(max_bytes), max_files_(max_files) {
+                           std::size_t max_files, bool gzip)
+    : stem_(safe_name(device)), max_bytes_(max_bytes), max_files_(max_files), gzip_(gzip) {
     folder_ = (fs::path(std::move(dir)) / stem_).string();
     writer_ = std::make_unique<ImuLogWriter>(row_, true, true, true);
     header_ = row_.str();
@@ -169,7 +215,7 @@ std::size_t CaptureFiles::write(std::span<const CaptureRecord> records, std::str
             if (!batch_.empty()) write_all(batch_);
             done += n;
             records_ += n;
-            if (done < records.size()) close();  // full: the next row opens a new file
+            if (done < records.size()) rotate();  // full: the next row opens a new file
         }
     } catch (const std::exception& e) {
         error = e.what();

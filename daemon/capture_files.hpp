@@ -10,6 +10,7 @@
 #include <span>
 #include <sstream>
 #include <string>
+#include <utility>
 
 #include "devices/sample.hpp"
 
@@ -28,8 +29,10 @@ class CaptureFiles {
 public:
     /// Nothing is opened yet. `device` is a device name; characters that are not letters,
     /// digits, '.', '_' or '-' become '_' in the folder and file names.
+    /// `gzip`: each full file, once closed, is compressed to NAME-...-NNNN.csv.gz (the open
+    /// file and the last one stay plain CSV, readable after a crash).
     CaptureFiles(std::string dir, const std::string& device, std::uint64_t max_bytes,
-                 std::size_t max_files);
+                 std::size_t max_files, bool gzip = false);
     ~CaptureFiles();
     CaptureFiles(const CaptureFiles&) = delete;
     CaptureFiles& operator=(const CaptureFiles&) = delete;
@@ -38,6 +41,8 @@ public:
     /// written; fewer than given after a failure, whose text goes to `error` (the file in use
     /// is then closed, valid up to its last whole row; the next write opens a new one).
     std::size_t write(std::span<const CaptureRecord> records, std::string& error);
+    /// A compression that failed since the last call (the plain file was kept), else "".
+    std::string take_compress_error() { return std::exchange(compress_error_, {}); }
     /// Hands what was written to the disk (fdatasync), at most every `every_ns`.
     void sync(std::int64_t now_ns, std::int64_t every_ns);
     /// Closes the open file (fsync first). The next write opens a new one.
@@ -54,6 +59,7 @@ public:
 
 private:
     void open_next();  // throws std::system_error / std::runtime_error
+    void rotate();     // close(), then compress the closed file when asked to
     void remove_oldest();
     void write_all(const std::string& text);  // throws; cuts a partial write back
     std::string next_path();
@@ -61,6 +67,8 @@ private:
     std::string folder_, stem_;
     std::uint64_t max_bytes_;
     std::size_t max_files_;
+    bool gzip_;
+    std::string compress_error_;
     int fd_ = -1;
     std::string path_;
     std::uint64_t bytes_ = 0, records_ = 0, opened_ = 0;

@@ -10,7 +10,7 @@ add_library(imud_devices STATIC ${IMUD_DEVICES_SOURCES})
 # Includes are from the repo root ("devices/sample.hpp").
 target_include_directories(imud_devices PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(imud_devices PUBLIC Threads::Threads nlohmann_json::nlohmann_json
-                      PRIVATE PkgConfig::GPIODCXX PkgConfig::HIDAPI PkgConfig::LIBUSB)
+                      PRIVATE PkgConfig::GPIODCXX PkgConfig::HIDAPI PkgConfig::LIBUSB PkgConfig::ZLIB)
 # Unity builds (tools/test.sh): look-alike chips (AK8963 / AK09916, MPU / ICM-20948) name their
 # registers alike in file-local constants, so these two are compiled on their own.
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/chips/invensense/ak8963.cpp

@@ -292,7 +292,8 @@ what the BROAD trials contain), or the Fusion example CSV (*Time (s)*,
 *Gyroscope X (deg/s)*, ...). "-" reads standard input. Errors name the file,
 line and column. A torn last line (the final line without its newline that does
 not parse: a capture file cut off by a power cut) is skipped with a note on
-standard error; the rows before it are used.
+standard error; the rows before it are used. A name ending in _.gz_ (a capture's
+compressed file) is read through zlib.
 
 ## imuctl process
 

@@ -216,8 +216,9 @@ _DIR_/_NAME_/_NAME_-_YYYYmmddTHHMMSS_-_NNNN_.csv
 	UTC time the file was opened and a counter that goes on from the files
 	already there, so the names sort in time order. The columns of *imuctl
 	record* plus *seq*, the sample's own sequence number (a gap is a sample
-	the daemon lost before capture), before *time*. Plain CSV, not
-	compressed. Each write is whole rows; the open file is written every
+	the daemon lost before capture), before *time*. Plain CSV; with *compress =
+	"gzip"* a full file is compressed once closed, to the same name plus
+	_.gz_. Each write is whole rows; the open file is written every
 	100 ms and synced every second, a full one synced and closed. After a
 	SIGKILL every file is complete; after a power cut the open one may end in
 	a torn line, which *replay:* and *imuctl* skip.
@@ -368,7 +369,7 @@ imud then does not start. The presets and the frame are in *imud.conf*(5).
 
 *replay:*_file_[*?speed=*_1_|_N_|*max*[*&loop=*_0_|_1_]]
 	Play back an IMU log as written by *imuctl record* or the capture
-	(*--capture*), or a folder of one device's capture files (_DIR_/_NAME_),
+	(*--capture*; a name ending in _.gz_ is read through zlib), or a folder of one device's capture files (_DIR_/_NAME_),
 	played in name order (their time order) as one stream: a file whose
 	times start before the previous one's end (a reboot between them) is
 	shifted to follow it one sample period later (columns *t_s*,

@@ -298,6 +298,7 @@ dir = "/var/lib/imud/capture"
 max_bytes = 67108864
 max_files = 20
 devices = ["imu"]
+compress = "gzip"
 ```
 
 It never slows a device or a client: the estimator thread only queues the
@@ -305,8 +306,8 @@ records (at most 32768) for a writer thread of its own. When the storage
 stalls or fails (a full or slow disk, EIO), records are dropped and counted:
 *capture_dropped* of the device in *?DEVICES*, state "failed" (*imud-protocol*(7));
 the failure is logged once, writing is retried every second and resumes by
-itself. Files are plain CSV (not compressed): the open one stays readable
-after a crash.
+itself. The open file is always plain CSV, readable up to its last whole row
+after a crash; with *compress = "gzip"* each full file is compressed once closed.
 
 *dir* = _string_
 	The folder, an absolute path; created if missing (and given to *user*).
@@ -324,6 +325,14 @@ after a crash.
 *devices* = _array of strings_
 	The device names (their *path* in the protocol) to capture. Default:
 	every device.
+
+*compress* = _string_
+	*"gzip"*: each file closed because it is full is compressed (zlib, level
+	1, about 3:1) to _NAME_-...-_NNNN_.csv.gz, written beside it, synced and
+	renamed, then the plain file removed (a failure keeps the plain file and
+	is logged). The open file, and the last one when capture stops, stay
+	plain CSV. *replay:* and *imuctl* read both. *"none"*: every file plain.
+	Default: "none".
 
 # THE [nmea] TABLE
 

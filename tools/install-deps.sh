@@ -6,7 +6,7 @@ set -euo pipefail
 packages=(
   build-essential cmake ninja-build pkg-config git
   libeigen3-dev nlohmann-json3-dev libcli11-dev libtomlplusplus-dev
-  libsystemd-dev libgpiod-dev libhidapi-dev libusb-1.0-0-dev
+  libsystemd-dev libgpiod-dev libhidapi-dev libusb-1.0-0-dev zlib1g-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   python3 python3-numpy python3-matplotlib socat groff man-db scdoc systemd hyperfine
   # tests/deps/: shfmt parses the scripts to find every program they call

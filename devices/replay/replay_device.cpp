@@ -10,8 +10,10 @@
 #include <cerrno>
 #include <cstring>
 #include <ctime>
+#include <system_error>
 
 #include "devices/log_csv.hpp"
+#include "devices/log_file.hpp"
 #include "devices/mono_clock.hpp"
 #include "devices/replay/replay_files.hpp"
 #include "devices/uri.hpp"
@@ -45,8 +47,7 @@ void ReplayDevice::open() {
 
 void ReplayDevice::open_file(std::size_t index) {
     reader_.reset();
-    file_.close();
-    file_.clear();
+    file_.reset();
     file_index_ = index;
     const std::string& path = files_.at(index);
     // A FIFO or a device node (/dev/zero) never ends, and opening a FIFO waits for a writer:
@@ -54,15 +55,13 @@ void ReplayDevice::open_file(std::size_t index) {
     struct stat st {};
     if (::stat(path.c_str(), &st) == 0 && !S_ISREG(st.st_mode))
         throw DeviceError("replay: cannot open '" + path + "': not a regular file");
-    errno = 0;
-    file_.open(path, std::ios::binary);
-    if (!file_) {
-        const int err = errno;
-        throw DeviceError("replay: cannot open '" + path +
-                          "': " + (err ? std::strerror(err) : "open failed"));
+    try {
+        file_ = open_log_file(path);  // plain, or a capture's closed .csv.gz
+    } catch (const std::system_error& e) {
+        throw DeviceError("replay: cannot open '" + path + "': " + std::strerror(e.code().value()));
     }
     try {
-        reader_ = std::make_unique<ImuLogReader>(file_, path);
+        reader_ = std::make_unique<ImuLogReader>(*file_, path);
     } catch (const LogError& e) {
         throw DeviceError(std::string("replay: ") + e.what());
     }

@@ -67,7 +67,7 @@ private:
     std::int64_t seam_offset_ns_ = 0;  // added to the current file's times
     std::int64_t last_read_ns_ = 0;
     bool have_read_ = false;
-    std::ifstream file_;
+    std::unique_ptr<std::istream> file_;
     std::unique_ptr<ImuLogReader> reader_;
     std::vector<Sample> pending_;         // read ahead by start()
     std::vector<std::string> early_bad_;  // malformed lines met by start(), reported by run()

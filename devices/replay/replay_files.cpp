@@ -17,9 +17,11 @@ std::vector<std::string> replay_files(const std::string& path) {
     if (ec) throw DeviceError("replay: cannot read folder '" + path + "': " + ec.message());
     for (const auto& e : it) {
         const auto name = e.path().filename().string();
-        if (name.ends_with(".csv") && e.is_regular_file(ec)) out.push_back(e.path().string());
+        if ((name.ends_with(".csv") || name.ends_with(".csv.gz")) && e.is_regular_file(ec))
+            out.push_back(e.path().string());
     }
-    if (out.empty()) throw DeviceError("replay: folder '" + path + "' holds no .csv log");
+    if (out.empty())
+        throw DeviceError("replay: folder '" + path + "' holds no .csv or .csv.gz log");
     std::sort(out.begin(), out.end());
     return out;
 }

@@ -7,8 +7,9 @@
 
 namespace imud {
 
-/// `path` alone when it is not a folder (open() checks it); else the folder's regular *.csv
-/// files, sorted by name. Throws DeviceError for a folder that cannot be read or has none.
+/// `path` alone when it is not a folder (open() checks it); else the folder's regular *.csv and
+/// *.csv.gz files (a capture's closed files, compressed), sorted by name. Throws DeviceError for a
+/// folder that cannot be read or has none.
 std::vector<std::string> replay_files(const std::string& path);
 
 }  // namespace imud

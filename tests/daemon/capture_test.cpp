@@ -23,6 +23,7 @@
 #include "daemon/config.hpp"
 #include "daemon/device_json.hpp"
 #include "devices/log_csv.hpp"
+#include "devices/log_file.hpp"
 
 namespace imud {
 namespace {
@@ -67,8 +68,8 @@ std::vector<std::string> files_in(const fs::path& folder) {
 std::vector<std::uint64_t> seqs_in(const std::vector<std::string>& files) {
     std::vector<std::uint64_t> out;
     for (const auto& f : files) {
-        std::ifstream in(f);
-        CsvReader r(in, f);
+        auto in = open_log_file(f);  // plain or .gz
+        CsvReader r(*in, f);
         const std::size_t col = *r.column("seq");
         std::vector<bool> wanted(r.columns().size(), false);
         wanted[col] = true;
@@ -104,6 +105,24 @@ TEST(CaptureFiles, RotatesBySizeKeepsMaxFilesAndNamesSortInOrder) {
     EXPECT_EQ(seqs.back(), seq - 1);  // the newest kept, continuous back to the oldest kept
     for (std::size_t i = 1; i < seqs.size(); ++i) EXPECT_EQ(seqs[i], seqs[i - 1] + 1);
     EXPECT_EQ(files.records(), seq);
+}
+
+TEST(CaptureFiles, GzipCompressesEachFullFileOnceClosedAndKeepsTheOpenOnePlain) {
+    TempDir tmp;
+    CaptureFiles files(tmp.path.string(), "sim0", 4096, 0, true);
+    std::string error;
+    ASSERT_EQ(files.write(records(0, 200), error), 200u) << error;
+    const auto names = files_in(tmp.path / "sim0");
+    ASSERT_GE(names.size(), 3u);
+    for (std::size_t i = 0; i + 1 < names.size(); ++i)
+        EXPECT_TRUE(names[i].ends_with(".csv.gz")) << names[i];
+    EXPECT_TRUE(names.back().ends_with(".csv")) << names.back();  // open: plain, crash-proof
+    EXPECT_EQ(files.take_compress_error(), "");
+    files.close();
+    std::vector<std::uint64_t> want(200);
+    for (std::size_t i = 0; i < want.size(); ++i) want[i] = i;
+    EXPECT_EQ(seqs_in(names), want);
+    EXPECT_LT(fs::file_size(names[0]), 4096u / 2);
 }
 
 TEST(CaptureFiles, FilesReadBackAsTheImuLog) {
@@ -257,12 +276,13 @@ TEST(Capture, StartRefusesAFolderItCannotCreate) {
 TEST(CaptureConfig, ParsesTheTableAndNamesBadValues) {
     Config c = parse_config(
         "[capture]\ndir = \"/var/lib/imud/capture\"\nmax_bytes = 1048576\nmax_files = 5\n"
-        "devices = [\"sim0\", \"imu\"]\n",
+        "devices = [\"sim0\", \"imu\"]\ncompress = \"gzip\"\n",
         "imud.conf");
     EXPECT_EQ(c.capture.dir, "/var/lib/imud/capture");
     EXPECT_EQ(c.capture.max_bytes, 1048576u);
     EXPECT_EQ(c.capture.max_files, 5u);
     EXPECT_EQ(c.capture.devices, (std::vector<std::string>{"sim0", "imu"}));
+    EXPECT_TRUE(c.capture.gzip);
     EXPECT_FALSE(parse_config("", "imud.conf").capture.enabled());
     auto capture_error_of = [](const std::string& text) {
         try {

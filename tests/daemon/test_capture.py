@@ -5,6 +5,7 @@ capture whose storage fails (a full tmpfs as root, a FIFO in place of the device
 otherwise) costs a WATCH client nothing; imuctl capture start/stop/status; bad [capture]."""
 import csv
 import glob
+import gzip
 import json
 import math
 import os
@@ -20,12 +21,12 @@ HEADER = ("t_s,gyr_x_rad_s,gyr_y_rad_s,gyr_z_rad_s,acc_x_m_s2,acc_y_m_s2,acc_z_m
 
 
 def capture_files(folder):
-    return sorted(glob.glob(os.path.join(folder, "*.csv")))
+    return sorted(glob.glob(os.path.join(folder, "*.csv")) + glob.glob(os.path.join(folder, "*.csv.gz")))
 
 
 def complete_rows(path):
     """The rows of a capture file that end in a newline (a torn last line is left out)."""
-    with open(path, newline="") as f:
+    with (gzip.open(path, "rt", newline="") if path.endswith(".gz") else open(path, newline="")) as f:
         text = f.read()
     lines = text.split("\n")
     if not text.endswith("\n"):
@@ -137,6 +138,25 @@ class CaptureTest(DaemonTest):
         self.assertGreater(seqs[0], 0)
         self.assertEqual(seqs, list(range(seqs[0], seqs[0] + len(seqs))))
 
+    def test_gzip_compresses_closed_files_that_replay_and_process_read(self):
+        cap = os.path.join(self.tmp, "cap")
+        conf = '[capture]\ndir = "%s"\nmax_bytes = 8192\ncompress = "gzip"\n' % cap
+        d = self.daemon(devices=[SIM], config=conf)
+        folder = os.path.join(cap, "sim0")
+        wait_until(lambda: len(glob.glob(os.path.join(folder, "*.csv.gz"))) >= 4, what="4 compressed files")
+        d.proc.kill()  # the open file stays plain CSV, readable after the crash
+        d.proc.wait()
+        files = capture_files(folder)
+        self.assertTrue(files[-1].endswith(".csv"), files[-1])
+        self.assertTrue(all(f.endswith(".csv.gz") for f in files[:-1]))
+        rows = [r for p in files for r in complete_rows(p)]
+        self.assertEqual([int(r["seq"]) for r in rows], list(range(len(rows))))
+        r = subprocess.run([IMUCTL, "process", files[0], "-o", os.devnull], capture_output=True, text=True)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        d2 = self.second_daemon(["replay:%s?speed=max" % folder])
+        wait_until(lambda: (device(d2, folder) or {}).get("state") == "ended", what="the replay to end")
+        self.assertEqual(device(d2, folder)["samples"], len(rows))
+
     def _failing_storage(self):
         """A capture folder whose writes fail: a full 64 KiB tmpfs as root, else a FIFO in place
         of the device's folder. Returns (cap dir, a function that makes writing work again)."""
@@ -232,6 +252,7 @@ class CaptureTest(DaemonTest):
             ('[capture]\ndir = "/tmp/x"\ndevices = "sim0"\n', "imud.conf:3:11", "capture.devices"),
             ('[capture]\ndir = "/tmp/x"\nmaxbytes = 4096\n', "imud.conf:3", "maxbytes"),
             ('[capture]\nmax_files = 3\n', "imud.conf:1", "dir"),
+            ('[capture]\ndir = "/tmp/x"\ncompress = "zstd"\n', "imud.conf:3:12", "capture.compress"),
         ]
         for conf, where, key in cases:
             with self.subTest(conf=conf):

@@ -240,7 +240,7 @@ TEST(Replay, AFolderWithoutLogsIsRefused) {
         make("replay:" + dir.path.string())->start({&q, 0, {}});
         FAIL() << "no error";
     } catch (const DeviceError& e) {
-        EXPECT_NE(std::string(e.what()).find("holds no .csv log"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("holds no .csv"), std::string::npos) << e.what();
     }
 }
 

@@ -6,7 +6,9 @@
 #include <cmath>
 #include <cstring>
 #include <iostream>
+#include <system_error>
 
+#include "devices/log_file.hpp"
 #include "devices/text.hpp"
 
 namespace imuctl {
@@ -16,10 +18,14 @@ InputFile::InputFile(const std::string& path) : in_(&std::cin), name_(path) {
         name_ = "<stdin>";
         return;
     }
-    // Binary: the CSV reader handles CRLF itself and reports byte columns.
-    file_.open(path, std::ios::binary);
-    if (!file_) throw Failure(kInputError, "cannot open " + path + ": " + std::strerror(errno));
-    in_ = &file_;
+    // Binary: the CSV reader handles CRLF itself and reports byte columns. A .gz name (a
+    // capture's closed file) is read through zlib.
+    try {
+        file_ = imud::open_log_file(path);
+    } catch (const std::system_error& e) {
+        throw Failure(kInputError, "cannot open " + path + ": " + std::strerror(e.code().value()));
+    }
+    in_ = file_.get();
 }
 
 OutputFile::OutputFile(const std::string& path) : out_(&std::cout), name_(path) {

@@ -26,7 +26,7 @@ public:
     const std::string& name() const { return name_; }
 
 private:
-    std::ifstream file_;
+    std::unique_ptr<std::istream> file_;  // plain, or .gz (devices/log_file.hpp)
     std::istream* in_;
     std::string name_;
 };
