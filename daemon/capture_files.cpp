@@ -67,6 +67,13 @@ std::string capture_gzip_file(const std::string& path) {
         ::unlink(tmp.c_str());
         return why;
     }
+    // The rename on the disk before the plain file goes: a power cut leaves one of the two.
+    const int dir =
+        ::open(fs::path(path).parent_path().c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+    if (dir >= 0) {
+        ::fsync(dir);
+        ::close(dir);
+    }
     ::unlink(path.c_str());
     return {};
 }
