@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "daemon/capture.hpp"
 #include "daemon/heading_reference.hpp"
 #include "daemon/mount_config.hpp"
 #include "devices/registry.hpp"
@@ -268,6 +269,7 @@ DeviceView DeviceManager::view_locked(const Slot& s) const {
     v.restored = s.restored;
     v.warning = s.warning;
     v.mount = s.mount;
+    if (capture_) capture_->describe(v);
     return v;
 }
 
@@ -365,6 +367,7 @@ void DeviceManager::park_locked(Slot& s, const Sample& smp) {
 void DeviceManager::process_locked(
     Slot& s, const Sample& sensor,
     const std::function<void(const ipc::SampleReport&, double)>& publish) {
+    if (capture_) capture_->record(s.name, sensor, wall_clock_.realtime_ns(sensor.t_ns));
     s.cal.observe(sensor);
     const Sample smp = s.mount.apply(s.cal.apply(sensor));  // body frame from here on
     est::Input in;

@@ -4,6 +4,7 @@
 
 #include <stdexcept>
 
+#include "daemon/capture_request.hpp"
 #include "daemon/log.hpp"
 #include "daemon/self_test_request.hpp"
 #include "devices/uri.hpp"
@@ -180,6 +181,7 @@ std::vector<std::string> RequestHandler::reset(const ipc::Request& r) {
 }
 
 bool RequestHandler::handle_later(const ipc::Request& r, const ipc::Peer&, ipc::Reply reply) {
+    if (r.name == "CAPTURE") return capture_later(capture_, opener_, r.args, reply);
     if (calibration_.handle_later(r, reply)) return true;
     if (r.name == "SELFTEST") return handle_self_test(devices_, r, reply);
     if (r.name != "ADD") return false;

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "daemon/calibration_requests.hpp"
+#include "daemon/capture.hpp"
 #include "daemon/device_manager.hpp"
 #include "daemon/device_opener.hpp"
 #include "daemon/outputs.hpp"
@@ -32,6 +33,8 @@ public:
     /// Ends ?CALIBRATE collections in progress and the calibration worker (at shutdown,
     /// while the server still delivers their replies).
     void stop_calibration() { calibration_.stop(); }
+    /// ?CAPTURE's recorder (daemon/capture_request.hpp); without one ?CAPTURE is refused.
+    void set_capture(Capture* c) { capture_ = c; }
 
 private:
     std::vector<std::string> poll(const ipc::Request& r);
@@ -49,6 +52,7 @@ private:
     std::function<std::map<std::string, std::string>()> estimator_defaults_;
     const Outputs* outputs_;
     CalibrationRequests calibration_{devices_};  // ?CALIBRATE, ?CALIBRATION
+    Capture* capture_ = nullptr;
 };
 
 }  // namespace imud

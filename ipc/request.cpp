@@ -35,14 +35,14 @@ const char* json_type_name(const nlohmann::json& j) { return j.type_name(); }
 
 const std::vector<std::string_view>& request_names() {
     static const std::vector<std::string_view> names{
-        "VERSION", "DEVICES", "WATCH",  "POLL",     "BIAS",      "GET",        "SET",
-        "RESET",   "ADD",     "REMOVE", "SELFTEST", "CALIBRATE", "CALIBRATION"};
+        "VERSION", "DEVICES", "WATCH",  "POLL",     "BIAS",      "GET",         "SET",
+        "RESET",   "ADD",     "REMOVE", "SELFTEST", "CALIBRATE", "CALIBRATION", "CAPTURE"};
     return names;
 }
 
 bool is_privileged_request(std::string_view name) {
     return name == "SET" || name == "RESET" || name == "ADD" || name == "REMOVE" ||
-           name == "SELFTEST" || name == "CALIBRATE" || name == "CALIBRATION";
+           name == "SELFTEST" || name == "CALIBRATE" || name == "CALIBRATION" || name == "CAPTURE";
 }
 
 std::variant<Request, std::string> parse_request(std::string_view line, std::size_t max_bytes) {

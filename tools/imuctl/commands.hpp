@@ -50,5 +50,6 @@ void register_hotplug(CLI::App& app, GlobalOptions& g);
 void register_selftest(CLI::App& app, GlobalOptions& g);
 void register_calibrate(CLI::App& app, GlobalOptions& g);
 void register_calibration(CLI::App& app, GlobalOptions& g);
+void register_capture(CLI::App& app, GlobalOptions& g);
 
 }  // namespace imuctl

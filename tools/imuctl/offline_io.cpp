@@ -6,7 +6,9 @@
 #include <cmath>
 #include <cstring>
 #include <iostream>
+#include <system_error>
 
+#include "devices/log_file.hpp"
 #include "devices/text.hpp"
 
 namespace imuctl {
@@ -16,10 +18,14 @@ InputFile::InputFile(const std::string& path) : in_(&std::cin), name_(path) {
         name_ = "<stdin>";
         return;
     }
-    // Binary: the CSV reader handles CRLF itself and reports byte columns.
-    file_.open(path, std::ios::binary);
-    if (!file_) throw Failure(kInputError, "cannot open " + path + ": " + std::strerror(errno));
-    in_ = &file_;
+    // Binary: the CSV reader handles CRLF itself and reports byte columns. A .gz name (a
+    // capture's closed file) is read through zlib.
+    try {
+        file_ = imud::open_log_file(path);
+    } catch (const std::system_error& e) {
+        throw Failure(kInputError, "cannot open " + path + ": " + std::strerror(e.code().value()));
+    }
+    in_ = file_.get();
 }
 
 OutputFile::OutputFile(const std::string& path) : out_(&std::cout), name_(path) {
@@ -49,11 +55,18 @@ ImuLog read_imu_log(const std::string& path) {
         log.has_mag = reader.has_mag_columns();
         imud::Sample s;
         while (reader.next(s)) log.samples.push_back(s);
+        report_torn_line(reader);
     } catch (const imud::LogError& e) {
         throw Failure(kInputError, e.what());
     }
     if (in.stream().bad()) throw Failure(kInputError, "error reading " + in.name());
     return log;
+}
+
+// A log cut off by a crash (imud's capture): the rows before it are good.
+void report_torn_line(const imud::ImuLogReader& reader) {
+    if (!reader.torn_last_line().empty())
+        std::cerr << "imuctl: skipped torn last line: " << reader.torn_last_line() << "\n";
 }
 
 std::size_t CsvTable::index(std::string_view n) const {
