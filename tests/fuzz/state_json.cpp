@@ -1,7 +1,8 @@
 // Fuzz target state_json: a state file's text. It goes through the daemon's own loader
 // (StateStore::load, which must report a bad file and never throw) and, parsed, straight into
 // est::state_from_json (which may throw only std::invalid_argument). A state it accepts must
-// survive state_to_json -> state_from_json unchanged.
+// survive state_to_json -> state_from_json unchanged. Its "calibration" object (issue 16) goes
+// through calibration_from_json the same way, and must round-trip.
 #include <unistd.h>
 
 #include <cstdio>
@@ -10,6 +11,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "daemon/calibration_store.hpp"
 #include "daemon/state_store.hpp"
 #include "estimator/state.hpp"
 #include "tests/fuzz/fuzz_util.hpp"
@@ -45,6 +47,17 @@ void direct(const nlohmann::json& j) {
     FUZZ_CHECK(imud::est::state_to_json(back) == once);
 }
 
+void calibration(const nlohmann::json& j) {
+    imud::DeviceCalibration c;
+    try {
+        c = imud::calibration_from_json(j);
+    } catch (const std::invalid_argument&) {
+        return;
+    }
+    const nlohmann::json once = imud::calibration_to_json(c);
+    FUZZ_CHECK(imud::calibration_to_json(imud::calibration_from_json(once)) == once);
+}
+
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
@@ -60,5 +73,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     if (doc.is_discarded()) return 0;
     direct(doc);
     if (doc.is_object() && doc.contains("estimator")) direct(doc["estimator"]);
+    calibration(doc);
+    if (doc.is_object() && doc.contains("calibration")) calibration(doc["calibration"]);
     return 0;
 }
