@@ -30,7 +30,9 @@ std::int64_t mono_ns() {
 double cpu_seconds_self() {
     rusage r{};
     getrusage(RUSAGE_SELF, &r);
-    auto s = [](const timeval& t) { return static_cast<double>(t.tv_sec) + static_cast<double>(t.tv_usec) / 1e6; };
+    auto s = [](const timeval& t) {
+        return static_cast<double>(t.tv_sec) + static_cast<double>(t.tv_usec) / 1e6;
+    };
     return s(r.ru_utime) + s(r.ru_stime);
 }
 
