@@ -408,9 +408,10 @@ ipc::SampleReport DeviceManager::report_of(const Slot& s, const Sample& smp, con
     r.bias = to_array(out.bias);
     r.bias_sigma = out.bias_sigma;
     r.quat = {out.quat[0], out.quat[1], out.quat[2], out.quat[3]};
-    r.roll = out.roll;
-    r.pitch = out.pitch;
-    r.heading = out.heading;
+    const est::Angles angles = out.angles();
+    r.roll = angles.roll;
+    r.pitch = angles.pitch;
+    r.heading = angles.heading;
     r.stationary = out.stationary;
     r.mag_disturbed = out.mag_disturbed;
     s.heading_ref.label(r, declination_of(s));  // may turn quat to true north

@@ -11,10 +11,11 @@ CompassYaw ecompass_yaw(double sr, double cr, double sp, double cp, const Eigen:
     const double mx = cp * m.x() + sp * mz;
     CompassYaw y;
     y.yaw = std::atan2(mx, my);
-    const double r = std::hypot(mx, my);
-    if (r > 0) {
-        y.s = mx / r;
-        y.c = my / r;
+    const double r2 = mx * mx + my * my;  // µT²: no overflow, so no hypot
+    if (r2 > 0) {
+        const double inv = 1 / std::sqrt(r2);
+        y.s = mx * inv;
+        y.c = my * inv;
     }
     return y;
 }

@@ -62,10 +62,6 @@ Output rejected_output(const State& s) {
     out.bias = vec(s.last.bias);
     out.bias_sigma = s.last.bias_sigma;
     out.quat = Eigen::Vector4d(s.last.quat[0], s.last.quat[1], s.last.quat[2], s.last.quat[3]);
-    const Euler e = euler_from_quat(s.last.quat);
-    out.roll = e.roll;
-    out.pitch = e.pitch;
-    out.heading = heading_from_yaw(e.yaw);
     out.stationary = s.last.stationary;
     out.mag_disturbed = s.last.mag_disturbed;
     out.acc_deviation = s.last.acc_deviation;
@@ -91,15 +87,15 @@ Eigen::Vector3d method_bias(State& s, const Params& p, const Coefficients& c, co
 
 /// Paper structure: tilt Kalman filter + e-compass, with `bias` removed; the paper method learns
 /// its bias here. Returns the attitude; fills the rest of `out`.
-Arr4 paper_attitude(State& s, const Params& p, const Coefficients& c, const Input& in,
-                    const Eigen::Vector3d& bias, double dt, Output& out) {
-    const TiltTrig t0 = tilt_trig(s.tilt.roll, s.tilt.pitch);
+Arr4 paper_attitude(State& s, TiltTrigMemo& memo, const Params& p, const Coefficients& c,
+                    const Input& in, const Eigen::Vector3d& bias, double dt, Output& out) {
+    const TiltTrig t0 = tilt_trig(memo, s.tilt.roll, s.tilt.pitch);
     const Eigen::Vector3d rates = euler_rates(t0, in.gyr - bias);
     const double raw_yaw_rate = rates.z() + euler_rates(t0, bias).z();  // linear in the rate
     tilt_kf_predict(s.tilt, rates, dt, c.tilt_q);
     const double a_rel = c.sw.acc_lim > 0 ? out.acc_deviation / c.sw.acc_lim : 0.0;
     tilt_kf_correct(s.tilt, in.acc, c.tilt_r, 1 + a_rel * a_rel);
-    const TiltTrig t1 = tilt_trig(s.tilt.roll, s.tilt.pitch);
+    const TiltTrig t1 = tilt_trig(memo, s.tilt.roll, s.tilt.pitch);
     double sy = 0, cy = 1;
     if (s.mag_seen) {
         const CompassYaw cy_ = ecompass_yaw(t1.sr, t1.cr, t1.sp, t1.cp, vec(s.mag_last));
@@ -118,13 +114,30 @@ Arr4 paper_attitude(State& s, const Params& p, const Coefficients& c, const Inpu
     }
     out.stationary = s.sw.closed;
     out.mag_disturbed = !s.mag_seen;
-    out.roll = s.tilt.roll;
-    out.pitch = s.tilt.pitch;
-    out.heading = heading_from_yaw(s.yaw);
     return quat_from_euler_trig(t1.sr, t1.cr, t1.sp, t1.cp, sy, cy);
 }
 
 }  // namespace
+
+Angles Output::angles() const {
+    const Euler e = euler_from_quat({quat[0], quat[1], quat[2], quat[3]});
+    return {e.roll, e.pitch, heading_from_yaw(e.yaw)};
+}
+
+Arr4 Estimator::update_hybrid(const Input& in, const Eigen::Vector3d& mag, double dt, Output& out) {
+    HybridState& h = state_.hybrid;
+    const HybridResult r = hybrid_update(h, coeffs_.hybrid, in, mag, dt);
+    out.bias = vec(h.bias.b);
+    out.bias_sigma = bias_kf_sigma(h.bias);
+    out.stationary = r.rest;
+    out.mag_disturbed = r.mag_disturbed;
+    return r.quat;
+}
+
+Arr4 Estimator::update_paper_structure(const Input& in, double dt, Output& out) {
+    out.bias = method_bias(state_, params_, coeffs_, in, out);
+    return paper_attitude(state_, trig_memo_, params_, coeffs_, in, out.bias, dt, out);
+}
 
 Output Estimator::update(const Input& in) {
     const double dt_in = in.dt > 0 ? in.dt : coeffs_.dt;
@@ -148,31 +161,12 @@ Output Estimator::update(const Input& in) {
     }
     out.acc_deviation = switch_update(s.sw, coeffs_.sw, in.acc, dt);
 
-    Arr4 quat{1, 0, 0, 0};
-    Eigen::Vector3d bias = Eigen::Vector3d::Zero();
-    if (params_.method == Method::hybrid) {
-        const HybridResult r = hybrid_update(s.hybrid, coeffs_.hybrid, in, mag, dt);
-        quat = r.quat;
-        bias = vec(s.hybrid.bias.b);
-        out.bias_sigma = bias_kf_sigma(s.hybrid.bias);
-        out.stationary = r.rest;
-        out.mag_disturbed = r.mag_disturbed;
-    } else {
-        bias = method_bias(s, params_, coeffs_, in, out);
-        quat = paper_attitude(s, params_, coeffs_, in, bias, dt, out);
-    }
-
-    out.bias = bias;
-    out.gyr_corrected = in.gyr - bias;
+    const Arr4 quat = params_.method == Method::hybrid ? update_hybrid(in, mag, dt, out)
+                                                       : update_paper_structure(in, dt, out);
+    out.gyr_corrected = in.gyr - out.bias;
     out.quat = Eigen::Vector4d(quat[0], quat[1], quat[2], quat[3]);
-    if (params_.method == Method::hybrid) {
-        const Euler e = euler_from_quat(quat);
-        out.roll = e.roll;
-        out.pitch = e.pitch;
-        out.heading = heading_from_yaw(e.yaw);
-    }
 
-    s.last.bias = arr(bias);
+    s.last.bias = arr(out.bias);
     s.last.bias_sigma = out.bias_sigma;
     s.last.quat = quat;
     s.last.stationary = out.stationary;

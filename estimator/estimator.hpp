@@ -26,18 +26,26 @@ struct Input {
     bool has_temp = false;
 };
 
+/// Roll, pitch and compass heading of an orientation.
+struct Angles {
+    double roll = 0, pitch = 0;  ///< ZYX Euler angles in ENU [rad]
+    double heading = 0;          ///< [rad], 0 = north, clockwise (east = +π/2), in [0, 2π)
+};
+
 /// What every method outputs for every sample.
 struct Output {
     Eigen::Vector3d gyr_corrected = Eigen::Vector3d::Zero();  ///< raw gyro minus bias [rad/s]
     Eigen::Vector3d bias = Eigen::Vector3d::Zero();           ///< estimated gyro bias [rad/s]
     double bias_sigma = 0;  ///< 1-σ uncertainty of the bias estimate (largest axis) [rad/s]
     Eigen::Vector4d quat{1, 0, 0, 0};  ///< orientation sensor→ENU, scalar first (w, x, y, z)
-    double roll = 0, pitch = 0;        ///< [rad]
-    double heading = 0;                ///< [rad], 0 = north, clockwise (east = +π/2), in [0, 2π)
     bool stationary = false;           ///< the switch is closed (rest detected)
     bool mag_disturbed = false;        ///< the magnetometer is currently not trusted
     bool rejected = false;             ///< this input was invalid (NaN/Inf/saturated) and ignored
     double acc_deviation = 0;          ///< A = | |a| − g0 | [m/s²], the switch's input
+
+    /// Roll, pitch and heading of `quat`, computed on demand: three inverse trigonometric
+    /// functions per call, which a consumer that only forwards the quaternion never pays.
+    Angles angles() const;
 };
 
 class Estimator {
@@ -57,9 +65,15 @@ public:
     void reset();
 
 private:
+    /// Method hybrid; fills bias, σ and the flags of `out`, returns the attitude.
+    Arr4 update_hybrid(const Input& in, const Eigen::Vector3d& mag, double dt, Output& out);
+    /// Methods none, static, paper (tilt Kalman filter + e-compass); the same contract.
+    Arr4 update_paper_structure(const Input& in, double dt, Output& out);
+
     Params params_;
     Coefficients coeffs_;
     State state_;
+    TiltTrigMemo trig_memo_;  ///< derived from state_, not part of it
 };
 
 }  // namespace imud::est

@@ -83,20 +83,23 @@ Eigen::Vector2d tilt_correction(HybridState& s, const Eigen::Vector3d& acc, cons
     } else {
         biquad_step(f, s.acc_lp, s.acc_z1, s.acc_z2, a_inertial);
     }
-    Eigen::Vector3d a_earth = quat_rotate(s.q_acc, vec(s.acc_lp));
-    const double n = a_earth.norm();
+    const Eigen::Vector3d a = quat_rotate(s.q_acc, vec(s.acc_lp));
+    const double n = a.norm();
     if (!(n > 0)) return Eigen::Vector2d::Zero();
-    a_earth /= n;
-    // Shortest rotation taking a_earth to +z.
-    const double w = std::sqrt(std::max((a_earth.z() + 1) / 2, 0.0));
-    Arr4 corr{0, 1, 0, 0};  // a_earth ≈ -z: any horizontal axis, pick x
+    // Shortest rotation taking a to +z: (n + a_z, a_y, −a_x, 0) / √(2n(n + a_z)), the half-way
+    // quaternion without normalising `a` first (this is the loop-carried chain of q_acc: one
+    // division fewer on it).
+    const double u = n + a.z();
+    Arr4 corr{0, 1, 0, 0};  // a ≈ -z: any horizontal axis, pick x
     Eigen::Vector2d rv(kPi, 0);
-    if (w > 1e-6) {
-        corr = {w, 0.5 * a_earth.y() / w, -0.5 * a_earth.x() / w, 0};
-        rv = {a_earth.y(), -a_earth.x()};
+    if (u > 2e-12 * n) {
+        const double inv_d = 1 / std::sqrt(2 * n * u);
+        corr = {u * inv_d, a.y() * inv_d, -a.x() * inv_d, 0};
+        const double inv_n = 1 / n;
+        rv = {a.y() * inv_n, -a.x() * inv_n};
     }
     s.q_acc = quat_mul(corr, s.q_acc);
-    quat_normalize(s.q_acc);
+    quat_renormalize(s.q_acc);
     return rv;
 }
 
@@ -235,32 +238,32 @@ void bias_predict(HybridState& s, const HybridCoeffs& c, const Input& in, double
 }
 
 /// Gyro step: strapdown integration with the bias removed.
-void gyr_step(HybridState& s, const Eigen::Vector3d& gyr, double dt) {
-    const Eigen::Vector3d w = gyr - vec(s.bias.b);
-    const double wn = w.norm();
-    if (!(wn > 1e-12)) return;
-    const double half = 0.5 * wn * dt;
-    double sh = 0, ch = 0;
-    if (half < 1e-2) {
-        // Series to double precision (error < half^7/5040 < 2e-18): saves sin/cos per sample.
-        const double h2 = half * half;
-        sh = half * (1 - h2 / 6 * (1 - h2 / 20));
+void gyr_step(HybridState& s, const Input& in, double dt) {
+    const Eigen::Vector3d w = in.gyr - vec(s.bias.b);
+    const double wn2 = w.squaredNorm();
+    if (!(wn2 > 1e-24)) return;
+    const double h2 = 0.25 * wn2 * dt * dt;  // (half the rotation angle)²
+    double k = 0, ch = 0;                    // k = sin(half) / |w|
+    if (h2 < 1e-4) {
+        // Series to double precision (error < half^7/5040 < 2e-18), in half² only: no sqrt,
+        // sin/cos or division per sample.
+        k = 0.5 * dt * (1 - h2 / 6 * (1 - h2 / 20));
         ch = 1 - h2 / 2 * (1 - h2 / 12 * (1 - h2 / 30));
     } else {
-        sh = std::sin(half);
+        const double wn = std::sqrt(wn2), half = 0.5 * wn * dt;
+        k = std::sin(half) / wn;
         ch = std::cos(half);
     }
-    const double k = sh / wn;
     s.q_gyr = quat_mul(s.q_gyr, Arr4{ch, k * w.x(), k * w.y(), k * w.z()});
-    quat_normalize(s.q_gyr);
+    quat_renormalize(s.q_gyr);
 }
 
 /// Acc step: the tilt correction, with the low-pass designed for this dt if it is off-nominal;
 /// returns the correction as a rotation vector (x, y) in the earth frame [rad].
-Eigen::Vector2d acc_step(HybridState& s, const HybridCoeffs& c, const Eigen::Vector3d& acc,
-                         bool off_nominal, double dt) {
-    if (!off_nominal) return tilt_correction(s, acc, c.acc_filter);
-    return tilt_correction(s, acc, butterworth(dt, c.tau_acc));
+Eigen::Vector2d acc_step(HybridState& s, const HybridCoeffs& c, const Input& in, bool off_nominal,
+                         double dt) {
+    if (!off_nominal) return tilt_correction(s, in.acc, c.acc_filter);
+    return tilt_correction(s, in.acc, butterworth(dt, c.tau_acc));
 }
 
 /// The gain of the heading correction while the field is disturbed: none, for at most
@@ -283,8 +286,8 @@ struct HeadingStep {
     bool trusted = false;  ///< past the cold start, undisturbed field, gain > 0
 };
 
-/// Mag step: the heading correction with disturbance rejection; `mag` calibrated, `q6` the
-/// sensor -> tilt-frame orientation of this step.
+/// Mag step: the heading correction with disturbance rejection; `mag` is the Input's reading
+/// calibrated, `q6` the sensor -> tilt-frame orientation of this step.
 HeadingStep mag_step(HybridState& s, const HybridCoeffs& c, const HybridAlphas& al, const Arr4& q6,
                      const Eigen::Vector3d& mag, double dt) {
     const Eigen::Vector3d m_e = quat_rotate(q6, mag);
@@ -363,15 +366,29 @@ void collect(HybridState& s, const HybridCoeffs& c, const Eigen::Vector3d& gyr, 
     }
 }
 
+/// Rest step: gap handling and rest detection on the raw signals; starts the step's bias
+/// measurement (the one sample after a gap is weighted like a normal one).
+BiasStep rest_step(HybridState& s, const HybridCoeffs& c, const Input& in, double dt,
+                   const HybridAlphas& al) {
+    BiasStep b;
+    b.gap = dt > kGapPeriods * c.dt;
+    b.dt_w = dt;
+    if (b.gap) {
+        restart_after_gap(s, c);
+        b.dt_w = c.dt;
+    }
+    b.ev = rest_update(s.rest, c.rest, in.gyr, in.acc, b.dt_w, al.rest);
+    return b;
+}
+
 /// Bias step: the measurements are collected over blocks of kBiasBlock seconds. They are
 /// averages anyway (rest) or built from low-passed signals (motion): one Kalman update per block
 /// carries the same information as one per sample, at a fraction of the cost.
-void bias_step(HybridState& s, const HybridCoeffs& c, const Eigen::Vector3d& gyr,
-               const BiasStep& b) {
+void bias_step(HybridState& s, const HybridCoeffs& c, const Input& in, const BiasStep& b) {
     if (b.ev == RestEvent::started) {
         rest_started(s, c, b.compass_ok);
     } else {
-        collect(s, c, gyr, b);
+        collect(s, c, in.gyr, b);
     }
     s.block_time += b.dt_w;
     // Low-passed R and R·b̂ for the motion measurement, sampled per block (they change slowly).
@@ -389,29 +406,21 @@ HybridResult hybrid_update(HybridState& s, const HybridCoeffs& c, const Input& i
     const bool off_nominal = off_nominal_alphas(c, dt, local);
     const HybridAlphas& al = off_nominal ? local : c.nominal;
 
-    // Rest detection on the raw signals; the one sample after a gap is weighted like a normal one.
-    BiasStep b;
-    b.gap = dt > kGapPeriods * c.dt;
-    b.dt_w = dt;
-    if (b.gap) {
-        restart_after_gap(s, c);
-        b.dt_w = c.dt;
-    }
-    b.ev = rest_update(s.rest, c.rest, in.gyr, in.acc, b.dt_w, al.rest);
+    BiasStep b = rest_step(s, c, in, dt, al);
     bias_predict(s, c, in, dt);
 
-    gyr_step(s, in.gyr, dt);
-    b.tilt = acc_step(s, c, in.acc, off_nominal, dt);
+    gyr_step(s, in, dt);
+    b.tilt = acc_step(s, c, in, off_nominal, dt);
     b.q6 = quat_mul(s.q_acc, s.q_gyr);
     if (in.has_mag) b.heading = mag_step(s, c, al, b.q6, mag, dt);
     b.compass_ok = in.has_mag && s.mag_ref.have_ref && !s.mag_ref.disturbed;
 
     HybridResult out;
     out.mag_disturbed = s.mag_ref.disturbed || !in.has_mag;
-    bias_step(s, c, in.gyr, b);
+    bias_step(s, c, in, b);
 
     out.quat = quat_mul(s.q_delta, b.q6);
-    quat_normalize(out.quat);
+    quat_renormalize(out.quat);
     out.rest = s.rest.rest;
     return out;
 }

@@ -36,10 +36,24 @@ inline Arr4 quat_conj(const Arr4& q) { return {q[0], -q[1], -q[2], -q[3]}; }
 inline void quat_normalize(Arr4& q) {
     const double n = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
     if (n > 0) {
-        for (double& c : q) c /= n;
+        const double inv = 1 / n;  // one division instead of four
+        for (double& c : q) c *= inv;
     } else {
         q = {1, 0, 0, 0};
     }
+}
+
+/// Normalises a quaternion that is unit up to rounding (a product of unit quaternions): one
+/// Newton step of 1/√(n²) from 1, exact to rounding for |n² − 1| < 1e-6, no sqrt or division;
+/// anything further off gets the full normalisation.
+inline void quat_renormalize(Arr4& q) {
+    const double n2 = q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3];
+    if (!(std::fabs(n2 - 1) < 1e-6)) {
+        quat_normalize(q);
+        return;
+    }
+    const double k = 1.5 - 0.5 * n2;
+    for (double& c : q) c *= k;
 }
 
 /// q ⊗ v ⊗ q*, expanded (no temporaries).
@@ -93,7 +107,7 @@ inline Arr4 quat_from_matrix(const Eigen::Matrix3d& r) {
         q = {(r(1, 0) - r(0, 1)) / s, (r(0, 2) + r(2, 0)) / s, (r(1, 2) + r(2, 1)) / s, s / 4};
     }
     if (q[0] < 0) q = {-q[0], -q[1], -q[2], -q[3]};
-    quat_normalize(q);
+    quat_renormalize(q);  // unit to rounding for a rotation matrix; anything else in full
     return q;
 }
 

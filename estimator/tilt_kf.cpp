@@ -11,6 +11,11 @@ TiltTrig tilt_trig(double roll, double pitch) {
     return {std::sin(roll), std::cos(roll), std::sin(pitch), std::cos(pitch)};
 }
 
+const TiltTrig& tilt_trig(TiltTrigMemo& m, double roll, double pitch) {
+    if (roll != m.roll || pitch != m.pitch) m = {roll, pitch, tilt_trig(roll, pitch)};
+    return m.trig;
+}
+
 Eigen::Vector3d euler_rates(const TiltTrig& t, const Eigen::Vector3d& gyr) {
     const double sr = t.sr, cr = t.cr;
     double cp = t.cp;
@@ -22,7 +27,9 @@ Eigen::Vector3d euler_rates(const TiltTrig& t, const Eigen::Vector3d& gyr) {
 }
 
 RollPitch roll_pitch_from_acc(const Eigen::Vector3d& acc) {
-    return {std::atan2(acc.y(), acc.z()), std::atan2(-acc.x(), std::hypot(acc.y(), acc.z()))};
+    // sqrt, not hypot: the components are m/s², far from overflow, and hypot costs 3x more.
+    return {std::atan2(acc.y(), acc.z()),
+            std::atan2(-acc.x(), std::sqrt(acc.y() * acc.y() + acc.z() * acc.z()))};
 }
 
 void tilt_kf_predict(TiltKfState& s, const Eigen::Vector3d& rates, double dt, double q) {

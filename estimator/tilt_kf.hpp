@@ -23,6 +23,15 @@ struct TiltTrig {
 };
 TiltTrig tilt_trig(double roll, double pitch);
 
+/// tilt_trig() of the last (roll, pitch) asked for: a sample's prediction starts from the angles
+/// the previous correction ended with, so their sin/cos are known already. Derived, never saved:
+/// keyed by the angles, it stays right across set_state() and reset().
+struct TiltTrigMemo {
+    double roll = 0, pitch = 0;
+    TiltTrig trig;
+};
+const TiltTrig& tilt_trig(TiltTrigMemo& m, double roll, double pitch);
+
 /// Euler angle rates [φ̇ θ̇ ψ̇] from body rates (paper Fig. 3), with the pole clamp.
 Eigen::Vector3d euler_rates(const TiltTrig& t, const Eigen::Vector3d& gyr);
 inline Eigen::Vector3d euler_rates(double roll, double pitch, const Eigen::Vector3d& gyr) {

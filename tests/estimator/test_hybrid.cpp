@@ -187,17 +187,18 @@ TEST(AllMethods, Pitch89_9StaysFinite) {
         const auto samples = synthesize(c, seg);
         for (const auto& s : samples) {
             o = est.update(s.in);
-            ASSERT_TRUE(o.quat.allFinite() && o.bias.allFinite() && std::isfinite(o.heading))
+            ASSERT_TRUE(o.quat.allFinite() && o.bias.allFinite() &&
+                        std::isfinite(o.angles().heading))
                 << method_name(m);
             ASSERT_LT(o.bias.norm(), 0.1) << method_name(m);
             if (s.t < 9.9) {
-                ASSERT_NEAR(std::fabs(o.pitch), 89.9 * kDegToRad, 2 * kDegToRad)
+                ASSERT_NEAR(std::fabs(o.angles().pitch), 89.9 * kDegToRad, 2 * kDegToRad)
                     << method_name(m) << " t " << s.t;
             }
         }
         // After turning off the pole the attitude is still right.
         const Euler truth = euler_from_quat(samples.back().q_true);
-        EXPECT_NEAR(o.pitch, truth.pitch, 2 * kDegToRad) << method_name(m);
+        EXPECT_NEAR(o.angles().pitch, truth.pitch, 2 * kDegToRad) << method_name(m);
         EXPECT_NEAR(o.quat.norm(), 1.0, 1e-9);
     }
 }

@@ -40,7 +40,8 @@ void append_row(std::string& out, std::int64_t t_ns, const imud::est::Output& o)
         out += ',';
         append_number(out, o.quat[a]);
     }
-    for (double angle : {o.roll, o.pitch, o.heading}) {
+    const imud::est::Angles e = o.angles();
+    for (double angle : {e.roll, e.pitch, e.heading}) {
         out += ',';
         append_number(out, angle * kRadToDeg);
     }
