@@ -60,6 +60,35 @@ TEST(TiltKf, StaysFiniteAndCorrectNearThePole) {
     EXPECT_TRUE(euler_rates(0.3, kPi / 2, Eigen::Vector3d(0.1, 0.1, 0.1)).allFinite());
 }
 
+TEST(TiltKf, TrigMemoFollowsItsKey) {
+    TiltTrigMemo m;
+    const TiltTrig a = tilt_trig(m, 0.3, -0.2);
+    EXPECT_DOUBLE_EQ(a.sr, std::sin(0.3));
+    EXPECT_DOUBLE_EQ(a.cp, std::cos(-0.2));
+    const TiltTrig b = tilt_trig(m, 0.3, 0.25);  // a new key: recomputed, not the old values
+    EXPECT_DOUBLE_EQ(b.sp, std::sin(0.25));
+    EXPECT_DOUBLE_EQ(b.sr, std::sin(0.3));
+}
+
+TEST(Quat, RenormalizeIsExactNearUnitAndFullFarOff) {
+    Arr4 q{0.5, 0.5, 0.5, 0.5 * (1 + 1e-9)};
+    quat_renormalize(q);
+    EXPECT_NEAR(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3], 1.0, 1e-15);
+    Arr4 far{2, 0, 0, 0};
+    quat_renormalize(far);
+    EXPECT_DOUBLE_EQ(far[0], 1.0);
+}
+
+TEST(Output, AnglesOnDemandMatchTheQuaternion) {
+    Output o;
+    const Arr4 q = quat_from_euler(0.2, -0.4, 1.0);  // ZYX yaw 1 rad counter-clockwise
+    o.quat = Eigen::Vector4d(q[0], q[1], q[2], q[3]);
+    const Angles a = o.angles();
+    EXPECT_NEAR(a.roll, 0.2, 1e-12);
+    EXPECT_NEAR(a.pitch, -0.4, 1e-12);
+    EXPECT_NEAR(a.heading, 2 * kPi - 1.0, 1e-12);
+}
+
 TEST(SwitchControl, ClosesAfterTheStillTimeAndOpensOnAcceleration) {
     SwitchState s;
     SwitchCoeffs c;
