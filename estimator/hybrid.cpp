@@ -83,8 +83,9 @@ Eigen::Vector2d tilt_correction(HybridState& s, const Eigen::Vector3d& acc, cons
     } else {
         biquad_step(f, s.acc_lp, s.acc_z1, s.acc_z2, a_inertial);
     }
-    const Eigen::Vector3d a = quat_rotate(s.q_acc, vec(s.acc_lp));
-    const double n = a.norm();
+    const Eigen::Vector3d a_lp = vec(s.acc_lp);
+    const Eigen::Vector3d a = quat_rotate(s.q_acc, a_lp);
+    const double n = a_lp.norm();  // = |a|: off the q_acc chain, q_acc is unit
     if (!(n > 0)) return Eigen::Vector2d::Zero();
     // Shortest rotation taking a to +z: (n + a_z, a_y, −a_x, 0) / √(2n(n + a_z)), the half-way
     // quaternion without normalising `a` first (this is the loop-carried chain of q_acc: one
