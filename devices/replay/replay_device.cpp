@@ -24,7 +24,9 @@ namespace {
 using namespace std::chrono_literals;
 
 constexpr std::int64_t kMaxSleepNs = 50'000'000;  // bounds the reaction to stop()
-constexpr std::int64_t kMinWakeNs = 1'000'000;    // batches: at most ~1 kHz wake-ups
+// Paced replay emits what is due every 10 ms, as the sim's default batch_ms and a FIFO read at
+// a watermark do: 100 wake-ups a second, not one per sample (issue 14).
+constexpr std::int64_t kMinWakeNs = 10'000'000;
 
 }  // namespace
 
@@ -184,7 +186,7 @@ bool ReplayDevice::emit(Sample s) {
         }
     } else {
         s.t_ns = start_ns_ + static_cast<std::int64_t>(static_cast<double>(rel) / cfg_.speed);
-        // Sleep until the sample is due; wake at most ~1 kHz and emit what is due in a batch.
+        // Sleep until the sample is due; wake at most every kMinWakeNs, emit what is due then.
         while (!stop_) {
             const std::int64_t now = mono_ns();
             if (s.t_ns <= now) break;
