@@ -360,7 +360,9 @@ imud then does not start. The presets and the frame are in *imud.conf*(5).
 *sim:*[*?*_key_*=*_value_...]
 	A deterministic simulated 9-axis MEMS IMU with ground truth: the same
 	seed and options give the same samples. Keys (default): *rate* (1000 Hz,
-	1-8000), *seed* (1; the stable id is sim-_seed_), *profile* (*mixed*;
+	1-8000), *batch_ms* (10 ms, 1-1000: the due samples are emitted together
+	that often, as a FIFO read at a watermark; 1 = each within about 1 ms of
+	its time), *seed* (1; the stable id is sim-_seed_), *profile* (*mixed*;
 	*still*, *turns*, *mixed*, *motion*; *faces*: each face up in turn, held
 	*face_time* (5 s); *poses*: the faces, then six cube corners; *tumble*:
 	every direction; the last three for calibration tests),
