@@ -182,8 +182,8 @@ void Icm20948Model::push_fifo(std::uint8_t b) {
 }
 
 double Icm20948Model::st_force(std::size_t axis, bool gyro) const {
-    const std::uint8_t en =
-        gyro ? regs_[2][0x02] & (0x20 >> axis) : regs_[2][0x15] & (0x10 >> axis);
+    const bool en =
+        gyro ? (regs_[2][0x02] & (0x20u >> axis)) != 0 : (regs_[2][0x15] & (0x10u >> axis)) != 0;
     const std::size_t k = gyro ? 3 + axis : axis;
     if (!en || st_codes[k] == 0) return 0;
     return 2620.0 * std::pow(1.01, st_codes[k] - 1.0) / (gyro ? kGyroLsb[0] : kAccelLsb[0]) *
