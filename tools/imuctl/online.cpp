@@ -50,6 +50,15 @@ std::string request_line(const std::string& name, const nlohmann::json& args) {
     return "?" + name + "=" + args.dump() + ";";
 }
 
+std::string raw_watch_request(const std::string& device) {
+    return request_line("WATCH", {{"enable", true},
+                                  {"device", device},
+                                  {"raw", true},
+                                  {"corrected", false},
+                                  {"attitude", false},
+                                  {"bias", false}});
+}
+
 std::string cell(const nlohmann::json& v) {
     if (v.is_string()) return v.get<std::string>();
     if (v.is_number_float()) {

@@ -27,6 +27,9 @@ std::string pick_device(imud::ipc::Client& c, const std::string& wanted);
 std::string request_line(const std::string& name,
                          const nlohmann::json& args = nlohmann::json::object());
 
+/// ?WATCH of `device`'s raw IMU stream alone (record, selftest: what the sensor sent).
+std::string raw_watch_request(const std::string& device);
+
 /// Prints rows as left-aligned columns separated by two spaces; the first row is the header.
 void print_table(const std::vector<std::vector<std::string>>& rows);
 

@@ -64,14 +64,7 @@ void register_record(CLI::App& app, GlobalOptions& g) {
         std::ostream& out = o->file == "-" ? std::cout : file;
         // The daemon's wall-clock "time" of each sample goes along (empty from one without it).
         imud::ImuLogWriter writer(out, true, true);
-        ask(*c,
-            request_line("WATCH", {{"enable", true},
-                                   {"device", dev},
-                                   {"raw", true},
-                                   {"corrected", false},
-                                   {"attitude", false},
-                                   {"bias", false}}),
-            "WATCH");
+        ask(*c, raw_watch_request(dev), "WATCH");
         long n = 0;
         std::int64_t t0 = -1;
         std::uint64_t lost = 0;

@@ -77,14 +77,7 @@ SelftestChip st_chip(imud::ipc::Client& c, const std::string& dev) {
 SelftestCapture st_capture(imud::ipc::Client& c, const std::string& dev, double seconds) {
     SelftestCapture cap;
     cap.seconds = seconds;
-    ask(c,
-        request_line("WATCH", {{"enable", true},
-                               {"device", dev},
-                               {"raw", true},
-                               {"corrected", false},
-                               {"attitude", false},
-                               {"bias", false}}),
-        "WATCH");
+    ask(c, raw_watch_request(dev), "WATCH");
     const std::int64_t end = st_host_ns() + static_cast<std::int64_t>(seconds * 1e9);
     while (st_host_ns() < end) {
         auto j = c.read(std::chrono::milliseconds(500));
